@@ -1,0 +1,197 @@
+// Environment-map layouts: exact maps between a unit direction and an image position.
+//
+// FRAME. Directions are unit vectors in a right-handed frame with +Y up. The default
+// ("gl") conventions put +Z at the centre of the lat-long, angular and mirror-ball images
+// and agree with the OpenGL cube faces, so converting between default layouts never
+// mirrors the picture.
+//
+// PIXELS. A position is a continuous pixel coordinate p = (x, y): x to the right, y down,
+// row 0 at the top of the file. Pixel (i, j) covers [i, i+1) x [j, j+1) and its centre is
+// (i + 0.5, j + 0.5), i.e. normalized ((i+0.5)/w, (j+0.5)/h). Edge-sampled conventions
+// (OpenEXR) put the first and last pixel centres on the edges of the parameter domain, so
+// their valid region is [0.5, w-0.5] x [0.5, h-0.5]; a border texel's solid angle is the
+// part of its square inside that region (half, or a quarter at corners).
+//
+// LAT-LONG ("polar", equirectangular), gl convention, u = x/w, v = y/h:
+//     phi = 2pi (u - 1/2), lat = pi (1/2 - v),
+//     D = (sin phi cos lat, sin lat, cos phi cos lat)
+//
+//     u=0     0.25     0.5     0.75     1
+//     +--------+--------+--------+--------+  v=0   +Y (north pole, whole top row)
+//     |   -Z   |   -X   |   +Z   |   +X   |  v=1/2 equator
+//     +--------+--------+--------+--------+  v=1   -Y
+//   openexr convention (OpenEXR ImfEnvmap.h LatLongMap, also OpenImageIO): the mirror image,
+//     +X at u = 0.25: lon = pi (1 - 2u), D = (sin lon cos lat, sin lat, cos lon cos lat),
+//     edge-sampled: u = (x - 0.5)/(w - 1), v = (y - 0.5)/(h - 1).
+//   zup convention (the seed's polar formula, Blender-style Z-up pipelines):
+//     u = atan2(y', x')/2pi, v = acos(z')/pi in a Z-up frame (x', y', z') whose +Z' is
+//     envmap's +Y and +Y' is envmap's -Z: D = (x', z', -y').
+//
+// CUBE, OpenGL face table (OpenGL 4.6 spec, table 8.19 "Selection of cube map images"):
+//     major axis ma picks the face, s = (sc/|ma| + 1)/2, t = (tc/|ma| + 1)/2, t = 0 at the
+//     top row of the face image:
+//       +X: sc=-z tc=-y   -X: sc=+z tc=-y   +Y: sc=+x tc=+z
+//       -Y: sc=+x tc=-z   +Z: sc=+x tc=-y   -Z: sc=-x tc=-y
+//   Arrangements (faces unrotated unless noted; N = face size):
+//     hcross 4x3        vcross 3x4            hstrip 6x1: +X -X +Y -Y +Z -Z
+//        [+Y]              [+Y]               vstrip 1x6: the same, top to bottom
+//     [-X][+Z][+X][-Z]  [-X][+Z][+X]          3x2:  [+X][-X][+Y]
+//        [-Y]              [-Y]                     [-Y][+Z][-Z]
+//                          [-Z] rotated 180 degrees (as HDR Shop writes it)
+//     exr (OpenEXR ImfEnvmap.h CubeMap): N x 6N, faces stacked +X -X +Y -Y +Z -Z with
+//       ImfEnvmap's in-face axes (in a face, with a = 2s-1, b = 2t-1, s along x, t down):
+//       +X (1,-b,a)  -X (-1,-b,-a)  +Y (a,1,-b)  -Y (a,-1,b)  +Z (-a,-b,1)  -Z (a,-b,-1),
+//       edge-sampled: s = (x - 0.5)/(N - 1).
+//   Six separate face files are read into, and written from, the hstrip arrangement.
+//
+// ANGULAR (Debevec light probe), square N x N, (a, b) in [-1, 1]^2 with a = 2x/N - 1 to
+// the right and b = 1 - 2y/N up:  r = acos(Dz) / (pi sqrt(Dx^2 + Dy^2)), (a, b) = (Dx, Dy) r.
+//     +-----------+
+//     |    +Y     |      centre = +Z (view direction), rim r = 1 = -Z
+//     | -X +Z +X  |      valid region: the inscribed disc
+//     |    -Y     |
+//     +-----------+
+//
+// MIRROR BALL (OpenGL sphere map), square, same (a, b): view vector V = (0, 0, 1),
+// N = (R + V)/|R + V|, (a, b) = (Nx, Ny). Centre +Z, rim -Z. Equal-area in (a, b):
+// dOmega = 4 da db.
+//
+// DUAL PARABOLOID (Heidrich-Seidel), 2N x N, front half on the left, back on the right,
+// per half (a, b) as above: front (Dz >= 0) a = Dx/(1 + Dz), b = Dy/(1 + Dz); back
+// a = Dx/(1 - Dz), b = Dy/(1 - Dz). Valid: the disc of each half.
+//
+// OCTAHEDRAL and EQUAL-AREA OCTAHEDRAL, square N x N, pbrt-v4 literally:
+// p = (x/N, y/N) with y counted from the top row, (u, v) = 2p - 1;
+//     octahedral: D = normalize(u, v, 1 - |u| - |v|), folded for |u| + |v| > 1 to
+//       ((1 - |v|) sgn u, (1 - |u|) sgn v, 1 - |u| - |v|);
+//     equal-area: D = EqualAreaSquareToSphere(p) (Clarberg 2008, pbrt-v4 util/math.cpp),
+//       every texel exactly 4pi / N^2.
+//     Both wrap by mirroring: (1 + e, v) is the neighbour of (1 - e, -v).
+//
+// ORIENTATION. A layout's formulas give a direction L in the file's own frame; the world
+// direction is D = R F L, where F mirrors x when `flip` is set (the inside/outside view)
+// and R = Ry(yaw) Rx(pitch) Rz(roll) (degrees, right-handed about +Y, +X, +Z).
+//
+// Errors: every library function reports failure by throwing envmap::Error (see error.h).
+#pragma once
+
+#include <envmap/vec.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace envmap {
+
+enum class LayoutKind { LatLong, Cube, Angular, MirrorBall, Paraboloid, Octahedral, EqualAreaOctahedral };
+
+// Named presets where ecosystems disagree (see the table in docs/conventions.md).
+enum class Convention { GL, OpenEXR, ZUp };
+
+enum class CubeArrangement { HCross, VCross, HStrip, VStrip, Grid3x2, OpenEXR };
+
+const char* layoutName(LayoutKind kind);  // "latlong", "cube", ..., "octahedral-equal-area"
+std::optional<LayoutKind> parseLayoutName(const std::string& name);
+const std::vector<LayoutKind>& allLayoutKinds();
+const char* conventionName(Convention c);  // "gl", "openexr", "zup"
+std::optional<Convention> parseConvention(const std::string& name);
+const char* arrangementName(CubeArrangement a);  // "hcross", ..., "3x2", "exr"
+std::optional<CubeArrangement> parseArrangement(const std::string& name);
+
+struct Orientation {
+    double yawDeg = 0, pitchDeg = 0, rollDeg = 0;
+    bool flip = false;
+    Mat3 matrix() const;  // R F
+    bool isIdentity() const { return !flip && yawDeg == 0 && pitchDeg == 0 && rollDeg == 0; }
+};
+
+struct LayoutSpec {
+    LayoutKind kind = LayoutKind::LatLong;
+    int width = 0, height = 0;  // of the whole image
+    Convention convention = Convention::GL;
+    CubeArrangement arrangement = CubeArrangement::HCross;  // cube only
+    Orientation orientation;
+    // Pyramid levels of edge-sampled layouts are centre-sampled (see Layout::resized).
+    bool forceCentreSampled = false;
+
+    // OpenEXR's edge sampling applies to the openexr lat-long and the exr cube arrangement.
+    bool edgeSampled() const {
+        return !forceCentreSampled &&
+               ((kind == LayoutKind::LatLong && convention == Convention::OpenEXR) ||
+                (kind == LayoutKind::Cube && arrangement == CubeArrangement::OpenEXR));
+    }
+
+    // Image size for a layout at a "size" (face / disc / hemisphere / square side; for
+    // lat-long the height, width = 2 * size).
+    static LayoutSpec withSize(LayoutKind kind, int size, Convention c = Convention::GL,
+                               CubeArrangement a = CubeArrangement::HCross);
+    // The layout's characteristic size: cube face, disc or square side, lat-long height.
+    int size() const;
+    std::string describe() const;  // e.g. "cube (hcross, 256 px faces)"
+};
+
+class Layout {
+public:
+    explicit Layout(const LayoutSpec& spec);
+    virtual ~Layout() = default;
+    Layout(const Layout&) = delete;
+    Layout& operator=(const Layout&) = delete;
+
+    const LayoutSpec& spec() const { return spec_; }
+    int width() const { return spec_.width; }
+    int height() const { return spec_.height; }
+
+    // Position -> world direction; false (and *d untouched) outside the valid region.
+    bool direction(Vec2 p, Vec3* d) const;
+    // World direction (unit) -> position. Every layout here covers the whole sphere, so
+    // every direction has a position, inside the valid region.
+    Vec2 position(Vec3 d) const;
+    bool inside(Vec2 p) const { return localInside(p); }
+
+    // dD/dp at p (inside the valid region), world frame.
+    Jacobian jacobian(Vec2 p) const;
+    // Solid angle per pixel^2 at p: |dD/dx x dD/dy|.
+    double areaElement(Vec2 p) const { return localAreaElement(p); }
+    // Exact solid angle of texel (i, j): the integral of the area element over the part of
+    // the texel's square inside the valid region (closed forms where they exist).
+    virtual double texelSolidAngle(int i, int j) const = 0;
+    // Solid angles of a whole row (overridden where neighbours share work).
+    virtual void rowSolidAngles(int j, double* out) const;
+
+    // --- support for filtered lookups across edges ---
+    // Chart (face, hemisphere) containing p; layouts with one chart return 0.
+    virtual int chart(Vec2 p) const { return (void)p, 0; }
+    // The chart's formula continued beyond its edge, world frame: for a point just outside
+    // chart c this is the direction of the neighbouring surface point, so a texel centre
+    // outside the chart can be looked up by direction.
+    Vec3 extendedDirection(Vec2 p, int c) const;
+    // True when texels (i0..i0+1, j0..j0+1) all exist, are valid and lie in one chart, so a
+    // bilinear lookup may read them directly.
+    virtual bool blockInterior(int i0, int j0) const;
+    // The same layout at another image size, centre-sampled (pyramid levels).
+    std::unique_ptr<Layout> resized(int width, int height) const;
+    // Largest k such that the layout exists at (width >> k, height >> k) exactly.
+    int maxPyramidLevels() const;
+
+protected:
+    virtual bool localDirection(Vec2 p, Vec3* d) const = 0;
+    virtual Vec2 localPosition(Vec3 d) const = 0;
+    virtual bool localInside(Vec2 p) const = 0;
+    virtual Vec3 localExtended(Vec2 p, int c) const = 0;
+    // Default: central differences of localExtended (double; error ~1e-10 relative).
+    virtual Jacobian localJacobian(Vec2 p) const;
+    virtual double localAreaElement(Vec2 p) const;
+
+    LayoutSpec spec_;
+
+private:
+    Mat3 toWorld_, toLocal_;
+    bool identityFrame_;
+};
+
+// Builds the layout for a spec; throws Error when the size does not fit the layout (e.g.
+// a 4:3 cross whose width is not a multiple of 4).
+std::unique_ptr<Layout> makeLayout(const LayoutSpec& spec);
+
+}  // namespace envmap

@@ -1,0 +1,89 @@
+// Equal-area octahedral layout (Clarberg, "Fast Equal-Area Mapping of the (Hemi)Sphere
+// using SIMD", JGT 2008), exactly as pbrt-v4's EqualAreaSquareToSphere / SphereToSquare
+// (util/math.cpp) but with an exact atan where pbrt uses a polynomial: p = (x/N, y/N), y
+// from the top row; every texel subtends 4pi/N^2.
+#include <algorithm>
+#include <cmath>
+
+#include "factories.h"
+#include "octahedral_wrap.h"
+
+namespace envmap::detail {
+namespace {
+
+Vec3 squareToSphere(double u, double v) {  // (u, v) = 2p - 1
+    const double up = std::abs(u), vp = std::abs(v);
+    const double signedDistance = 1.0 - (up + vp);
+    const double r = 1.0 - std::abs(signedDistance);
+    const double phi = (r == 0 ? 1.0 : (vp - up) / r + 1.0) * kPi / 4.0;
+    const double z = std::copysign(1.0 - r * r, signedDistance);
+    const double cosPhi = std::copysign(std::cos(phi), u), sinPhi = std::copysign(std::sin(phi), v);
+    const double s = r * std::sqrt(std::max(0.0, 2.0 - r * r));
+    return {cosPhi * s, sinPhi * s, z};
+}
+
+Vec2 sphereToSquare(Vec3 d) {  // returns (u, v) in [-1, 1]^2
+    const double x = std::abs(d.x), y = std::abs(d.y), z = std::abs(d.z);
+    const double r = std::sqrt(std::max(0.0, 1.0 - z));
+    const double a = std::max(x, y);
+    const double b = a == 0 ? 0.0 : std::min(x, y) / a;
+    double phi = std::atan(b) * 2.0 / kPi;
+    if (x < y) phi = 1.0 - phi;
+    double v = phi * r, u = r - v;
+    if (d.z < 0) {
+        std::swap(u, v);
+        u = 1.0 - u;
+        v = 1.0 - v;
+    }
+    return {std::copysign(u, d.x), std::copysign(v, d.y)};
+}
+
+class EqualAreaOctahedral final : public Layout {
+public:
+    explicit EqualAreaOctahedral(const LayoutSpec& s) : Layout(s) {
+        requireSquare(s);
+        n_ = s.width;
+    }
+
+    double texelSolidAngle(int, int) const override {
+        return 4.0 * kPi / (static_cast<double>(n_) * n_);
+    }
+    void rowSolidAngles(int, double* out) const override {
+        std::fill(out, out + n_, texelSolidAngle(0, 0));
+    }
+
+protected:
+    double toUV(double x) const { return 2.0 * x / n_ - 1.0; }
+
+    bool localInside(Vec2 p) const override {
+        return p.x >= 0 && p.x <= n_ && p.y >= 0 && p.y <= n_;
+    }
+    bool localDirection(Vec2 p, Vec3* d) const override {
+        if (!localInside(p)) return false;
+        *d = squareToSphere(toUV(p.x), toUV(p.y));
+        return true;
+    }
+    Vec3 localExtended(Vec2 p, int) const override {
+        double u = toUV(p.x), v = toUV(p.y);
+        wrapOctahedralSquare(&u, &v);
+        return squareToSphere(u, v);
+    }
+    Vec2 localPosition(Vec3 d) const override {
+        const Vec2 uv = sphereToSquare(d);
+        return {0.5 * (uv.x + 1.0) * n_, 0.5 * (uv.y + 1.0) * n_};
+    }
+    double localAreaElement(Vec2) const override {
+        return 4.0 * kPi / (static_cast<double>(n_) * n_);
+    }
+
+private:
+    int n_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Layout> makeEqualAreaOctahedral(const LayoutSpec& spec) {
+    return std::make_unique<EqualAreaOctahedral>(spec);
+}
+
+}  // namespace envmap::detail

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Quick start: install what is missing, build, convert the shipped sample light probe to a
+# cube map (horizontal cross), and say where the result is.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+"$root/scripts/install-deps.sh"
+"$root/scripts/build.sh"
+mkdir -p "$root/out"
+out="$root/out/sky_cube_hcross.exr"
+"$root/build/envmap" to-cube "$root/sample_maps/sky_probe.hdr" "$out" \
+    --arrangement hcross --size 128 --force --verbose
+echo "envmap: wrote $out"
