@@ -44,24 +44,45 @@ double integrateRadialOverRectInDisc(double x0, double x1, double y0, double y1,
         }
         return s * hx * hy;
     }
-    constexpr int kPanels = 4;
-    const double pw = (x1 - x0) / kPanels;
-    double s = 0;
-    for (int p = 0; p < kPanels; ++p) {
-        const double px0 = x0 + p * pw, phx = 0.5 * pw, pcx = px0 + phx;
-        for (int a = 0; a < 8; ++a) {
-            const double x = pcx + phx * kGLx[a];
-            if (x * x >= 1.0) continue;
-            const double lim = std::sqrt(1.0 - x * x);
-            const double ya = std::max(y0, -lim), yb = std::min(y1, lim);
-            if (yb <= ya) continue;
-            const double hy = 0.5 * (yb - ya), cy = 0.5 * (yb + ya);
-            double col = 0;
-            for (int b = 0; b < 8; ++b) {
-                double y = cy + hy * kGLx[b];
-                col += kGLw[b] * density(x * x + y * y);
+    // Rim rectangle: the inner integral's limits switch between the rectangle's edges and
+    // the circle at x = +-sqrt(1 - y^2) for y = y0, y1; split there so every piece is
+    // smooth, and use a cosine substitution near x = +-1 where the chord length has a
+    // square-root endpoint.
+    std::vector<double> cuts{x0, x1};
+    for (double y : {y0, y1})
+        if (y * y < 1.0)
+            for (double sx : {-1.0, 1.0}) {
+                const double c = sx * std::sqrt(1.0 - y * y);
+                if (c > x0 && c < x1) cuts.push_back(c);
             }
-            s += kGLw[a] * phx * col * hy;
+    std::sort(cuts.begin(), cuts.end());
+    auto column = [&](double x) {
+        if (x * x >= 1.0) return 0.0;
+        const double lim = std::sqrt(1.0 - x * x);
+        const double ya = std::max(y0, -lim), yb = std::min(y1, lim);
+        if (yb <= ya) return 0.0;
+        const double hy = 0.5 * (yb - ya), cy = 0.5 * (yb + ya);
+        double col = 0;
+        for (int b = 0; b < 8; ++b) {
+            const double y = cy + hy * kGLx[b];
+            col += kGLw[b] * density(x * x + y * y);
+        }
+        return col * hy;
+    };
+    double s = 0;
+    for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+        double a = std::max(cuts[k], -1.0), b = std::min(cuts[k + 1], 1.0);
+        if (b <= a) continue;
+        // x = cos(t) maps the square-root endpoint at |x| = 1 to a smooth integrand.
+        const double ta = std::acos(b), tb = std::acos(a);
+        constexpr int kPanels = 2;
+        const double pw = (tb - ta) / kPanels;
+        for (int p = 0; p < kPanels; ++p) {
+            const double ph = 0.5 * pw, pc = ta + p * pw + ph;
+            for (int q = 0; q < 8; ++q) {
+                const double t = pc + ph * kGLx[q];
+                s += kGLw[q] * ph * column(std::cos(t)) * std::sin(t);
+            }
         }
     }
     return s;

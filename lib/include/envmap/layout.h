@@ -169,6 +169,9 @@ public:
     // True when texels (i0..i0+1, j0..j0+1) all exist, are valid and lie in one chart, so a
     // bilinear lookup may read them directly.
     virtual bool blockInterior(int i0, int j0) const;
+    // The nearest point of the valid region to p, within p's chart (p itself when inside):
+    // where a rim texel that overlaps the region by a sliver is evaluated.
+    virtual Vec2 nearestValid(Vec2 p) const { return p; }
     // The same layout at another image size, centre-sampled (pyramid levels).
     std::unique_ptr<Layout> resized(int width, int height) const;
     // Largest k such that the layout exists at (width >> k, height >> k) exactly.

@@ -161,8 +161,9 @@ protected:
         if (c.rot180) fx = n_ - fx, fy = n_ - fy;
         // Keep the position inside its own face's cell (a direction on an edge must not
         // land on the neighbouring cell's first column).
-        const double hi = std::nextafter(static_cast<double>(n_), 0.0);
-        return {c.cx * n_ + std::min(fx, hi), c.cy * n_ + std::min(fy, hi)};
+        const double x0 = c.cx * n_, y0 = c.cy * n_;
+        return {std::min(x0 + fx, std::nextafter(x0 + n_, 0.0)),
+                std::min(y0 + fy, std::nextafter(y0 + n_, 0.0))};
     }
     Jacobian localJacobian(Vec2 p) const override {
         int f = chart(p);

@@ -5,6 +5,7 @@
 #include <envmap/error.h>
 #include <envmap/layout.h>
 
+#include <cmath>
 #include <string>
 
 #include "azimuthal.h"
@@ -29,6 +30,13 @@ public:
             for (int di = 0; di < 2; ++di)
                 if (!localInside({i0 + di + 0.5, j0 + dj + 0.5})) return false;
         return true;
+    }
+
+    Vec2 nearestValid(Vec2 p) const override {
+        const double a = toA(p.x), b = toB(p.y), r = std::hypot(a, b);
+        if (r <= 1.0) return p;
+        const double k = (1.0 - 1e-12) / r;
+        return {0.5 * (k * a + 1.0) * n_, 0.5 * (1.0 - k * b) * n_};
     }
 
 protected:

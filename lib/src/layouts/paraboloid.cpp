@@ -44,6 +44,14 @@ public:
         return true;
     }
 
+    Vec2 nearestValid(Vec2 p) const override {
+        const int c = chart(p);
+        const double a = toA(p.x, c), b = toB(p.y), r = std::hypot(a, b);
+        if (r <= 1.0) return p;
+        const double k = (1.0 - 1e-12) / r;
+        return {c * n_ + 0.5 * (k * a + 1.0) * n_, 0.5 * (1.0 - k * b) * n_};
+    }
+
 protected:
     double toA(double x, int c) const { return 2.0 * (x - c * n_) / n_ - 1.0; }
     double toB(double y) const { return 1.0 - 2.0 * y / n_; }

@@ -1,0 +1,32 @@
+// Reconstruction/integration filters of the resampler.
+//   area     (default) box over the output texel's solid angle: stratified samples over
+//            the texel, each weighted by the output's solid-angle density, read from the
+//            pyramid level whose texels match the sample spacing;
+//   gaussian the same sampling over a 2x2-texel support, Gaussian weights (sigma 0.5
+//            texel): smoother, slightly softer;
+//   bilinear one bilinear lookup of the full-resolution source at the texel centre;
+//   nearest  the full-resolution source texel containing the centre direction.
+// The last two are point sampling: fast, and they alias when minifying.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace envmap {
+
+enum class Filter { Area, Gaussian, Bilinear, Nearest };
+
+const char* filterName(Filter f);
+std::optional<Filter> parseFilter(const std::string& name);
+
+// A sample position in output-texel units relative to the texel centre, and its weight
+// before the solid-angle density.
+struct FilterTap {
+    double dx, dy, weight;
+};
+
+// Stratified taps for an n x m grid over the filter's support.
+std::vector<FilterTap> filterTaps(Filter f, int n, int m);
+
+}  // namespace envmap

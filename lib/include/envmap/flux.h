@@ -1,0 +1,20 @@
+// Flux of an environment map: per channel, sum over texels of L * Omega (radiance times
+// exact texel solid angle), i.e. the integral of the radiance over the sphere.
+#pragma once
+
+#include <envmap/image.h>
+#include <envmap/layout.h>
+
+#include <vector>
+
+namespace envmap {
+
+// Per-channel flux; NaN and infinite texels are skipped (and counted in *nonFinite).
+// Summed per row in double, rows added in order: the same for any thread count.
+std::vector<double> computeFlux(const Image& img, const Layout& layout, int threads = 0,
+                                size_t* nonFinite = nullptr);
+
+// max over channels of |out - in| / |in| (channels whose |in| is below 1e-30 are skipped).
+double relativeFluxDifference(const std::vector<double>& in, const std::vector<double>& out);
+
+}  // namespace envmap

@@ -1,0 +1,152 @@
+#include <envmap/generate.h>
+#include <envmap/parallel.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace envmap {
+
+double DiscLight::solidAngle() const { return 2 * kPi * (1 - std::cos(radius)); }
+
+namespace {
+
+// Orthonormal basis around n (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
+void basis(Vec3 n, Vec3* t, Vec3* b) {
+    const double s = std::copysign(1.0, n.z);
+    const double a = -1.0 / (s + n.z), c = n.x * n.y * a;
+    *t = {1 + s * n.x * n.x * a, s * c, -s * n.x};
+    *b = {c, s + n.y * n.y * a, -n.y};
+}
+
+}  // namespace
+
+Image rasterize(const Environment& env, const Layout& layout, int s, int threads) {
+    const int nc = env.channels;
+    Image img(layout.width(), layout.height(), nc);
+    std::vector<double> omegaRows(static_cast<size_t>(layout.width()) * layout.height());
+    parallelFor(img.height, threads, [&](int j) {
+        std::vector<float> v(nc);
+        std::vector<double> acc(nc);
+        layout.rowSolidAngles(j, &omegaRows[static_cast<size_t>(j) * img.width]);
+        for (int i = 0; i < img.width; ++i) {
+            // Rim texels that overlap the valid region only by a sliver get a finer grid.
+            for (int ss : {s, 4 * s}) {
+                std::fill(acc.begin(), acc.end(), 0.0);
+                double wsum = 0;
+                for (int b = 0; b < ss; ++b)
+                    for (int a = 0; a < ss; ++a) {
+                        const Vec2 p{i + (a + 0.5) / ss, j + (b + 0.5) / ss};
+                        Vec3 d;
+                        if (!layout.direction(p, &d)) continue;
+                        const double w = layout.areaElement(p);
+                        if (!(w > 0)) continue;
+                        env.smooth(d, v.data());
+                        for (int c = 0; c < nc; ++c) acc[c] += w * v[c];
+                        wsum += w;
+                    }
+                float* o = img.at(i, j);
+                if (wsum > 0) {
+                    for (int c = 0; c < nc; ++c) o[c] = static_cast<float>(acc[c] / wsum);
+                    break;
+                }
+                if (!(omegaRows[static_cast<size_t>(j) * img.width + i] > 0)) break;
+                if (ss > s) {  // a sliver no sample hit: its nearest valid point
+                    Vec3 d;
+                    if (layout.direction(layout.nearestValid({i + 0.5, j + 0.5}), &d)) {
+                        env.smooth(d, v.data());
+                        for (int c = 0; c < nc; ++c) o[c] = v[c];
+                    }
+                }
+            }
+        }
+    });
+    // Disc lights: stratified points uniform in solid angle over each cap (a Fibonacci
+    // spiral in (cos theta, phi)); each carries an equal share of the disc's flux.
+    for (const DiscLight& L : env.discs) {
+        Vec3 t, b;
+        basis(L.dir, &t, &b);
+        const int count = 8192;
+        const double cosR = std::cos(L.radius), share = L.solidAngle() / count;
+        const double golden = kPi * (3.0 - std::sqrt(5.0));
+        for (int k = 0; k < count; ++k) {
+            const double ct = 1.0 - (1.0 - cosR) * (k + 0.5) / count;
+            const double st = std::sqrt(std::max(0.0, 1.0 - ct * ct)), ph = golden * k;
+            const Vec3 d = normalize(ct * L.dir + st * std::cos(ph) * t + st * std::sin(ph) * b);
+            const Vec2 p = layout.position(d);
+            const int i = std::clamp(static_cast<int>(p.x), 0, img.width - 1);
+            const int j = std::clamp(static_cast<int>(p.y), 0, img.height - 1);
+            const double om = omegaRows[static_cast<size_t>(j) * img.width + i];
+            if (!(om > 0)) continue;
+            float* o = img.at(i, j);
+            for (int c = 0; c < nc && c < 3; ++c) o[c] += static_cast<float>(L.radiance[c] * share / om);
+        }
+    }
+    return img;
+}
+
+std::vector<double> environmentFlux(const Environment& env, int n) {
+    // Equal-area octahedral quadrature: every cell has solid angle 4 pi / n^2.
+    auto L = makeLayout(LayoutSpec::withSize(LayoutKind::EqualAreaOctahedral, n));
+    Environment smoothOnly = env;
+    smoothOnly.discs.clear();
+    Image img = rasterize(smoothOnly, *L, 2);
+    std::vector<double> flux(env.channels, 0.0);
+    const double om = 4 * kPi / (static_cast<double>(n) * n);
+    for (int j = 0; j < n; ++j) {
+        std::vector<double> row(env.channels, 0.0);
+        for (int i = 0; i < n; ++i)
+            for (int c = 0; c < env.channels; ++c) row[c] += img.at(i, j)[c];
+        for (int c = 0; c < env.channels; ++c) flux[c] += row[c] * om;
+    }
+    for (const DiscLight& d : env.discs)
+        for (int c = 0; c < env.channels && c < 3; ++c) flux[c] += d.radiance[c] * d.solidAngle();
+    return flux;
+}
+
+Environment proceduralSky(const SkyParams& p) {
+    Environment env;
+    env.channels = 3;
+    const Vec3 sun = normalize(p.sunDirection);
+    DiscLight disc{sun, p.sunRadiusDeg * kPi / 180.0, {float(p.sunRadiance), float(p.sunRadiance * 0.93), float(p.sunRadiance * 0.82)}};
+    // Ground radiance: Lambertian albedo times the irradiance of a horizontal plane from
+    // the sun (L * Omega * cos) and the sky (about pi times its mean radiance), over pi.
+    const double skyMean = 0.5 * (p.skyZenith + p.skyHorizon);
+    const double sunIrr = p.sunRadiance * disc.solidAngle() * std::max(0.0, sun.y);
+    const double ground = p.groundAlbedo * (sunIrr + kPi * skyMean) / kPi;
+    const bool grid = p.orientationGrid;
+    env.smooth = [=](Vec3 d, float* out) {
+        double r, g, b;
+        if (d.y >= 0) {
+            const double h = std::pow(1.0 - d.y, 3.0);  // 1 at the horizon, 0 at zenith
+            const double base = p.skyZenith + (p.skyHorizon - p.skyZenith) * h;
+            const double mu = dot(d, sun);
+            const double aureole = 0.08 * (1 - 0.81) / std::pow(1 + 0.81 - 1.8 * mu, 1.5);
+            r = base * (0.45 + 0.55 * h) + aureole;
+            g = base * (0.65 + 0.35 * h) + aureole * 0.95;
+            b = base * 1.0 + aureole * 0.85;
+        } else {
+            const double fade = std::exp(8.0 * d.y);  // a soft horizon line
+            r = ground * 0.95 * (1 - fade) + p.skyHorizon * 0.7 * fade;
+            g = ground * 0.85 * (1 - fade) + p.skyHorizon * 0.8 * fade;
+            b = ground * 0.7 * (1 - fade) + p.skyHorizon * 0.9 * fade;
+        }
+        if (grid) {
+            // 15-degree lines of longitude and latitude, and coloured caps on the axes
+            // (+X red, +Y green, +Z blue; the negative axes dimmer) to make flips obvious.
+            const double lon = std::atan2(d.x, d.z) * 180 / kPi, lat = std::asin(std::clamp(d.y, -1.0, 1.0)) * 180 / kPi;
+            auto nearLine = [](double a) { return std::abs(a / 15.0 - std::round(a / 15.0)) < 0.04; };
+            if (nearLine(lon) || nearLine(lat)) r *= 0.3, g *= 0.3, b *= 0.3;
+            const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+            for (int k = 0; k < 6; ++k)
+                if (dot(d, axes[k]) > std::cos(8 * kPi / 180)) {
+                    const double s = (k % 2 == 0) ? 4.0 : 1.5;
+                    r = (k / 2 == 0) * s, g = (k / 2 == 1) * s, b = (k / 2 == 2) * s;
+                }
+        }
+        out[0] = float(r), out[1] = float(g), out[2] = float(b);
+    };
+    env.discs.push_back(disc);
+    return env;
+}
+
+}  // namespace envmap
