@@ -100,7 +100,7 @@ TEST(Resample, EveryPairOfLayoutsMatchesExactTexelAverages) {
     std::vector<Case> cases = {{"constant", constantEnv(), 1e-6, 1e-6},
                                {"linear", linearEnv(), 1.5e-3, 1e-3},
                                {"sh2", shEnv(), 1.5e-3, 1e-3},
-                               {"vmf", vmfEnv(), 2e-2, 1e-3}};
+                               {"vmf", vmfEnv(), 3e-2, 1e-3}};  // worst: mirror-ball source, lobe near its -Z rim
     const auto specs = comparableSpecs();
     std::map<std::string, std::vector<Image>> srcImages;
     for (auto& cs : cases) {

@@ -51,3 +51,23 @@ struct SkyParams {
 Environment proceduralSky(const SkyParams& p = {});
 
 }  // namespace envmap
+
+#include <envmap/image_io.h>
+
+#include <string>
+
+namespace envmap {
+
+struct GenerateOptions {
+    std::string output;
+    LayoutSpec layout;  // kind, convention, arrangement; width/height from `size`
+    int size = 256;
+    SkyParams sky;
+    int supersample = 4;
+    WriteOptions write;
+};
+// Renders the procedural sky into a layout and writes it (tagged with its layout).
+// Returns the map's exact flux per channel.
+std::vector<double> generateFile(const GenerateOptions& options);
+
+}  // namespace envmap

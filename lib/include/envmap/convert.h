@@ -1,0 +1,67 @@
+// One conversion, file to file: the library call behind every `envmap to-X` subcommand.
+// Read (with layout detection), decode colour, handle non-finite values, expose, resample
+// with filtered inverse mapping, encode colour, write atomically.
+#pragma once
+
+#include <envmap/detect.h>
+#include <envmap/image_io.h>
+#include <envmap/layout.h>
+#include <envmap/resample.h>
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace envmap {
+
+enum class NanPolicy { Keep, Zero, Neighbors };
+const char* nanPolicyName(NanPolicy p);
+std::optional<NanPolicy> parseNanPolicy(const std::string& name);
+
+struct ConvertOptions {
+    std::string input;   // a file, or a pattern with {face} (six cube faces) / {half}
+    std::string output;  // likewise
+    LayoutHints from;    // overrides detection
+    LayoutKind to = LayoutKind::Cube;
+    int size = 0;        // face / disc / square / paraboloid half side; lat-long height.
+                         // 0 keeps the source's angular resolution
+    Convention toConvention = Convention::GL;
+    std::optional<CubeArrangement> toArrangement;  // default: hcross (exr for openexr)
+    Orientation rotate;  // applied to the environment (yaw, pitch, roll, flip)
+    double exposure = 0;  // stops
+    ResampleOptions resample;
+    NanPolicy nan = NanPolicy::Keep;
+    std::string colourspaceIn, colourspaceOut, ocioConfig;
+    WriteOptions write;
+    size_t maxBytes = 0;  // memory budget for the decoded input (0: default)
+};
+
+struct ConvertReport {
+    Detection source;
+    LayoutSpec target;
+    FileInfo inputInfo;
+    size_t nonFinite = 0;
+    std::vector<std::string> outputs;
+    std::vector<double> fluxIn, fluxOut;
+    double relativeFluxDifference = 0;
+    PixelType outputType = PixelType::Float;
+    double secondsRead = 0, secondsResample = 0, secondsWrite = 0;
+};
+
+// The size (see ConvertOptions::size) of layout `to` whose texels at its centre direction
+// subtend the same angle as `from`'s texels at its centre: e.g. a 4096-wide lat-long gives
+// cube faces of 4096/pi = 1304.
+int matchingSize(const Layout& from, LayoutKind to);
+
+// Throws Error; on failure nothing is written.
+ConvertReport convertFile(const ConvertOptions& options);
+
+// Reads an environment-map file (or face/half pattern) and detects its layout.
+Image readEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes,
+                      Detection* detection, FileInfo* info);
+
+// Replaces non-finite texels per policy; returns how many texels had any.
+size_t handleNonFinite(Image& img, NanPolicy policy);
+
+}  // namespace envmap

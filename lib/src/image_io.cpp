@@ -1,0 +1,372 @@
+#include <OpenImageIO/imageio.h>
+#include <envmap/error.h>
+#include <envmap/image_io.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+namespace fs = std::filesystem;
+namespace envmap {
+
+const char* pixelTypeName(PixelType t) {
+    switch (t) {
+        case PixelType::Auto: return "auto";
+        case PixelType::Half: return "half";
+        case PixelType::Float: return "float";
+        case PixelType::UInt8: return "uint8";
+        case PixelType::UInt16: return "uint16";
+    }
+    return "?";
+}
+
+std::optional<PixelType> parsePixelType(const std::string& n) {
+    for (PixelType t : {PixelType::Auto, PixelType::Half, PixelType::Float, PixelType::UInt8, PixelType::UInt16})
+        if (n == pixelTypeName(t)) return t;
+    return std::nullopt;
+}
+
+size_t defaultMemoryBudget() {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || page <= 0) return size_t(4) << 30;
+    return static_cast<size_t>(pages) * static_cast<size_t>(page) / 2;
+}
+
+namespace {
+
+// Attributes worth carrying from an input file to its conversions.
+bool carried(const std::string& name) {
+    static const std::set<std::string> keep = {"Artist", "Copyright", "ImageDescription",
+                                               "DocumentName", "Software", "DateTime",
+                                               "oiio:ColorSpace", "owner", "comments"};
+    return keep.count(name) || name.rfind("envmap:", 0) == 0 || name == "textureformat" ||
+           name == "oiio:sampleborder";
+}
+
+PixelType fromTypeDesc(OIIO::TypeDesc t) {
+    if (t == OIIO::TypeDesc::HALF) return PixelType::Half;
+    if (t == OIIO::TypeDesc::UINT8 || t == OIIO::TypeDesc::INT8) return PixelType::UInt8;
+    if (t == OIIO::TypeDesc::UINT16 || t == OIIO::TypeDesc::INT16) return PixelType::UInt16;
+    return PixelType::Float;
+}
+
+OIIO::TypeDesc toTypeDesc(PixelType t) {
+    switch (t) {
+        case PixelType::Half: return OIIO::TypeDesc::HALF;
+        case PixelType::UInt8: return OIIO::TypeDesc::UINT8;
+        case PixelType::UInt16: return OIIO::TypeDesc::UINT16;
+        default: return OIIO::TypeDesc::FLOAT;
+    }
+}
+
+std::string lowerExt(const std::string& path) {
+    std::string e = fs::path(path).extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+    return e;
+}
+
+std::string oneLine(std::string s) {
+    for (char& c : s)
+        if (c == '\n' || c == '\r') c = ' ';
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    return s.empty() ? std::string("unknown error") : s;
+}
+
+std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw Error(ErrorKind::Input, path + ": no such file");
+    if (fs::is_directory(path, ec)) throw Error(ErrorKind::Input, path + ": is a directory");
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw Error(ErrorKind::Input, path + ": cannot read image: " + oneLine(OIIO::geterror()));
+    return in;
+}
+
+FileInfo infoFromSpec(const OIIO::ImageInput& in, const OIIO::ImageSpec& spec) {
+    FileInfo fi;
+    fi.format = in.format_name();
+    fi.type = fromTypeDesc(spec.format);
+    fi.width = spec.width;
+    fi.height = spec.height;
+    fi.channels = spec.nchannels;
+    fi.tiled = spec.tile_width > 0;
+    return fi;
+}
+
+// --- temporary outputs, removed by the signal handler if the process is interrupted ---
+constexpr int kMaxTemps = 64;
+constexpr size_t kMaxPath = 4096;
+std::array<std::atomic<bool>, kMaxTemps> gTempUsed{};
+char gTempPaths[kMaxTemps][kMaxPath];
+
+int registerTemp(const std::string& p) {
+    if (p.size() >= kMaxPath) return -1;
+    for (int k = 0; k < kMaxTemps; ++k) {
+        bool expected = false;
+        if (gTempUsed[k].load() || !gTempUsed[k].compare_exchange_strong(expected, true)) continue;
+        std::memcpy(gTempPaths[k], p.c_str(), p.size() + 1);
+        return k;
+    }
+    return -1;
+}
+void unregisterTemp(int k) {
+    if (k >= 0) gTempUsed[k] = false;
+}
+
+extern "C" void envmapSignalHandler(int sig) {
+    for (int k = 0; k < kMaxTemps; ++k)
+        if (gTempUsed[k].load()) ::unlink(gTempPaths[k]);
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+}
+
+std::string tempPathFor(const std::string& path) {
+    static std::atomic<int> counter{0};
+    const fs::path p(path);
+    const std::string name = "." + p.stem().string() + ".envmap-tmp-" + std::to_string(::getpid()) + "-" +
+                             std::to_string(counter++) + p.extension().string();
+    return (p.parent_path() / name).string();
+}
+
+// Writes one file to a temporary name; returns that name (not yet renamed).
+std::string writeTemp(const std::string& path, const Image& img, const WriteOptions& opt, int* slot) {
+    const std::string ext = lowerExt(path);
+    const fs::path dir = fs::path(path).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !fs::is_directory(dir, ec))
+        throw Error(ErrorKind::Output, path + ": folder " + dir.string() + " does not exist");
+    if (!opt.overwrite && fs::exists(path, ec))
+        throw Error(ErrorKind::Output, path + ": exists (use --force to replace it)");
+
+    // Formats that cannot hold every channel take the first ones that fit.
+    int nc = img.channels;
+    if (ext == ".hdr" || ext == ".rgbe" || ext == ".pfm") nc = img.channels >= 3 ? 3 : 1;
+    if (ext == ".jpg" || ext == ".jpeg") nc = img.channels >= 3 ? 3 : 1;
+    if ((ext == ".png") && nc > 4) nc = 4;
+    const PixelType type = resolveOutputType(path, img, opt);
+
+    const std::string tmp = tempPathFor(path);
+    auto out = OIIO::ImageOutput::create(path);
+    if (!out) throw Error(ErrorKind::Output, path + ": no writer for this file type: " + oneLine(OIIO::geterror()));
+    OIIO::ImageSpec spec(img.width, img.height, nc, toTypeDesc(type));
+    spec.channelnames.assign(img.channelNames.begin(), img.channelNames.begin() + nc);
+    spec.alpha_channel = -1;
+    for (int c = 0; c < nc; ++c)
+        if (spec.channelnames[c] == "A") spec.alpha_channel = c;
+    for (const auto& [k, v] : img.metadata) {
+        if (!carried(k)) continue;
+        if (k == "oiio:sampleborder") spec.attribute(k, std::atoi(v.c_str()));
+        else spec.attribute(k, v);
+    }
+    if (!opt.compression.empty()) spec.attribute("compression", opt.compression);
+    *slot = registerTemp(tmp);
+    auto fail = [&](const std::string& why) {
+        out.reset();
+        std::error_code e2;
+        fs::remove(tmp, e2);
+        unregisterTemp(*slot);
+        throw Error(ErrorKind::Output, path + ": " + oneLine(why));
+    };
+    if (!out->open(tmp, spec)) fail("cannot write: " + out->geterror());
+    bool ok;
+    if (nc == img.channels) {
+        ok = out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data());
+    } else {
+        ok = out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data(), img.channels * sizeof(float));
+    }
+    if (!ok) fail("write failed: " + out->geterror());
+    if (!out->close()) fail("write failed: " + out->geterror());
+    return tmp;
+}
+
+void commit(const std::string& tmp, const std::string& path, int slot) {
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) {
+        fs::remove(tmp, ec);
+        unregisterTemp(slot);
+        throw Error(ErrorKind::Output, path + ": cannot rename the finished file into place: " + ec.message());
+    }
+    unregisterTemp(slot);
+}
+
+void discard(const std::string& tmp, int slot) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    unregisterTemp(slot);
+}
+
+}  // namespace
+
+FileInfo readFileInfo(const std::string& path) {
+    auto in = openInput(path);
+    FileInfo fi = infoFromSpec(*in, in->spec());
+    int levels = 1;
+    while (in->seek_subimage(0, levels)) ++levels;
+    fi.mipLevels = levels;
+    return fi;
+}
+
+Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info) {
+    auto in = openInput(path);
+    const OIIO::ImageSpec spec = in->spec();
+    const size_t budget = opt.maxBytes ? opt.maxBytes : defaultMemoryBudget();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+        throw Error(ErrorKind::Input, path + ": empty image (" + std::to_string(spec.width) + "x" +
+                                          std::to_string(spec.height) + ", " + std::to_string(spec.nchannels) +
+                                          " channels)");
+    if (spec.nchannels > 64)
+        throw Error(ErrorKind::Input, path + ": " + std::to_string(spec.nchannels) + " channels (at most 64 supported)");
+    const double bytes = double(spec.width) * spec.height * spec.nchannels * sizeof(float);
+    if (bytes > double(budget))
+        throw Error(ErrorKind::Input, path + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
+                                          std::to_string(spec.nchannels) + " needs " +
+                                          std::to_string(static_cast<long long>(bytes / (1 << 20))) +
+                                          " MiB as float, over the memory budget of " +
+                                          std::to_string(budget >> 20) + " MiB (--max-memory)");
+    Image img(spec.width, spec.height, spec.nchannels);
+    for (int c = 0; c < spec.nchannels && c < static_cast<int>(spec.channelnames.size()); ++c)
+        if (!spec.channelnames[c].empty()) img.channelNames[c] = spec.channelnames[c];
+    for (const auto& p : spec.extra_attribs) {
+        const std::string name = p.name().string();
+        if (carried(name)) img.metadata[name] = p.get_string();
+    }
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
+        throw Error(ErrorKind::Input, path + ": corrupt or truncated: " + oneLine(in->geterror()));
+    if (info) *info = infoFromSpec(*in, spec);
+    return img;
+}
+
+PixelType resolveOutputType(const std::string& path, const Image& img, const WriteOptions& opt) {
+    const std::string ext = lowerExt(path);
+    if (ext == ".hdr" || ext == ".rgbe" || ext == ".pfm") return PixelType::Float;
+    if (ext == ".jpg" || ext == ".jpeg") return PixelType::UInt8;
+    if (opt.type != PixelType::Auto) return opt.type;
+    if (ext == ".png") return PixelType::UInt8;
+    if (ext == ".exr") {
+        if (opt.sourceType == PixelType::Float) return PixelType::Float;
+        // Half tops out at 65504: keep float when a value (a bright sun) would overflow.
+        for (float v : img.pixels)
+            if (std::abs(v) > 65504.0f) return PixelType::Float;
+        return PixelType::Half;
+    }
+    return PixelType::Float;
+}
+
+void writeImage(const std::string& path, const Image& img, const WriteOptions& opt) {
+    int slot = -1;
+    const std::string tmp = writeTemp(path, img, opt, &slot);
+    commit(tmp, path, slot);
+}
+
+bool isFacePattern(const std::string& p) { return p.find("{face}") != std::string::npos; }
+bool isHalfPattern(const std::string& p) { return p.find("{half}") != std::string::npos; }
+
+const char* faceFileName(int f) {
+    static const char* names[6] = {"px", "nx", "py", "ny", "pz", "nz"};
+    return f >= 0 && f < 6 ? names[f] : "?";
+}
+
+std::string expandPattern(const std::string& pattern, const std::string& token, const std::string& value) {
+    std::string out = pattern;
+    const std::string t = "{" + token + "}";
+    for (size_t pos; (pos = out.find(t)) != std::string::npos;) out.replace(pos, t.size(), value);
+    return out;
+}
+
+namespace {
+std::string findFaceFile(const std::string& pattern, int f) {
+    static const char* alts[6][6] = {{"px", "posx", "+x", "PX", "POSX", "+X"}, {"nx", "negx", "-x", "NX", "NEGX", "-X"},
+                                     {"py", "posy", "+y", "PY", "POSY", "+Y"}, {"ny", "negy", "-y", "NY", "NEGY", "-Y"},
+                                     {"pz", "posz", "+z", "PZ", "POSZ", "+Z"}, {"nz", "negz", "-z", "NZ", "NEGZ", "-Z"}};
+    std::error_code ec;
+    for (const char* a : alts[f]) {
+        std::string p = expandPattern(pattern, "face", a);
+        if (fs::exists(p, ec)) return p;
+    }
+    throw Error(ErrorKind::Input, expandPattern(pattern, "face", faceFileName(f)) +
+                                      ": no such file (also tried posx.. and +x.. face names)");
+}
+
+// Reads several files of one size into side-by-side cells of one image.
+Image readSideBySide(const std::vector<std::string>& files, const ReadOptions& opt, FileInfo* info) {
+    Image out;
+    for (size_t k = 0; k < files.size(); ++k) {
+        FileInfo fi;
+        Image part = readImage(files[k], opt, &fi);
+        if (k == 0) {
+            if (part.width != part.height)
+                throw Error(ErrorKind::Input, files[k] + ": " + std::to_string(part.width) + "x" +
+                                                  std::to_string(part.height) + " is not square");
+            out = Image(part.width * static_cast<int>(files.size()), part.height, part.channels, part.channelNames);
+            out.metadata = part.metadata;
+            if (info) *info = fi;
+        } else if (part.width != out.height || part.height != out.height || part.channels != out.channels) {
+            throw Error(ErrorKind::Input, files[k] + ": " + std::to_string(part.width) + "x" +
+                                              std::to_string(part.height) + "x" + std::to_string(part.channels) +
+                                              " does not match " + files[0]);
+        }
+        for (int j = 0; j < part.height; ++j)
+            std::copy(part.at(0, j), part.at(0, j) + size_t(part.width) * part.channels,
+                      out.at(static_cast<int>(k) * part.width, j));
+    }
+    return out;
+}
+
+void writeSideBySide(const std::vector<std::string>& files, const Image& img, const WriteOptions& opt) {
+    const int n = img.width / static_cast<int>(files.size());
+    std::vector<std::pair<std::string, int>> temps;
+    try {
+        for (size_t k = 0; k < files.size(); ++k) {
+            Image part(n, img.height, img.channels, img.channelNames);
+            part.metadata = img.metadata;
+            for (int j = 0; j < img.height; ++j)
+                std::copy(img.at(static_cast<int>(k) * n, j), img.at(static_cast<int>(k) * n, j) + size_t(n) * img.channels,
+                          part.at(0, j));
+            int slot = -1;
+            std::string tmp = writeTemp(files[k], part, opt, &slot);
+            temps.emplace_back(tmp, slot);
+        }
+    } catch (...) {
+        for (auto& [t, s] : temps) discard(t, s);
+        throw;
+    }
+    for (size_t k = 0; k < files.size(); ++k) commit(temps[k].first, files[k], temps[k].second);
+}
+}  // namespace
+
+Image readCubeFaces(const std::string& pattern, const ReadOptions& opt, FileInfo* info) {
+    std::vector<std::string> files;
+    for (int f = 0; f < 6; ++f) files.push_back(findFaceFile(pattern, f));
+    return readSideBySide(files, opt, info);
+}
+
+void writeCubeFaces(const std::string& pattern, const Image& hstrip, const WriteOptions& opt) {
+    std::vector<std::string> files;
+    for (int f = 0; f < 6; ++f) files.push_back(expandPattern(pattern, "face", faceFileName(f)));
+    writeSideBySide(files, hstrip, opt);
+}
+
+Image readParaboloidHalves(const std::string& pattern, const ReadOptions& opt, FileInfo* info) {
+    return readSideBySide({expandPattern(pattern, "half", "front"), expandPattern(pattern, "half", "back")}, opt, info);
+}
+
+void writeParaboloidHalves(const std::string& pattern, const Image& img, const WriteOptions& opt) {
+    writeSideBySide({expandPattern(pattern, "half", "front"), expandPattern(pattern, "half", "back")}, img, opt);
+}
+
+void installSignalCleanup() {
+    struct sigaction sa {};
+    sa.sa_handler = envmapSignalHandler;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+}
+
+}  // namespace envmap
