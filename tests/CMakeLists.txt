@@ -20,3 +20,14 @@ foreach(src IN LISTS unit_tests)
     envmap_unit_test(${name})
   endif()
 endforeach()
+
+# End-to-end: the real CLI on real files.
+add_executable(test_cli e2e/test_cli.cpp unit/test_support.cpp)
+target_link_libraries(test_cli PRIVATE envmap::envmap GTest::gtest_main)
+target_include_directories(test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+target_compile_definitions(test_cli PRIVATE
+  ENVMAP_SHARED_DIR="${ENVMAP_SHARED_DIR}"
+  ENVMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ENVMAP_EXE="$<TARGET_FILE:envmap>")
+add_dependencies(test_cli envmap)
+gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

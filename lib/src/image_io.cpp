@@ -134,6 +134,37 @@ std::string tempPathFor(const std::string& path) {
     return (p.parent_path() / name).string();
 }
 
+// Portable float map (PFM): OpenImageIO 2.4 reads PFM but its PNM writer only writes
+// integer PNM, so envmap writes PFM itself: "PF" (RGB) or "Pf" (grey), the size, a negative
+// scale for little-endian, then float rows bottom to top.
+void writePfm(const std::string& tmp, const std::string& path, const Image& img, int nc, int slot) {
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    auto fail = [&](const std::string& why) {
+        if (f) std::fclose(f);
+        std::error_code e;
+        fs::remove(tmp, e);
+        unregisterTemp(slot);
+        throw Error(ErrorKind::Output, path + ": " + why);
+    };
+    if (!f) fail(std::string("cannot write: ") + std::strerror(errno));
+    const bool little = [] {
+        const uint16_t one = 1;
+        return *reinterpret_cast<const uint8_t*>(&one) == 1;
+    }();
+    std::fprintf(f, "%s\n%d %d\n%s\n", nc == 3 ? "PF" : "Pf", img.width, img.height, little ? "-1.0" : "1.0");
+    std::vector<float> row(static_cast<size_t>(img.width) * nc);
+    for (int j = img.height - 1; j >= 0; --j) {
+        for (int i = 0; i < img.width; ++i)
+            for (int c = 0; c < nc; ++c) row[size_t(i) * nc + c] = img.at(i, j)[c];
+        if (std::fwrite(row.data(), sizeof(float), row.size(), f) != row.size())
+            fail(std::string("write failed: ") + std::strerror(errno));
+    }
+    if (std::fclose(f) != 0) {
+        f = nullptr;
+        fail(std::string("write failed: ") + std::strerror(errno));
+    }
+}
+
 // Writes one file to a temporary name; returns that name (not yet renamed).
 std::string writeTemp(const std::string& path, const Image& img, const WriteOptions& opt, int* slot) {
     const std::string ext = lowerExt(path);
@@ -152,6 +183,11 @@ std::string writeTemp(const std::string& path, const Image& img, const WriteOpti
     const PixelType type = resolveOutputType(path, img, opt);
 
     const std::string tmp = tempPathFor(path);
+    if (ext == ".pfm") {
+        *slot = registerTemp(tmp);
+        writePfm(tmp, path, img, nc, *slot);
+        return tmp;
+    }
     auto out = OIIO::ImageOutput::create(path);
     if (!out) throw Error(ErrorKind::Output, path + ": no writer for this file type: " + oneLine(OIIO::geterror()));
     OIIO::ImageSpec spec(img.width, img.height, nc, toTypeDesc(type));
