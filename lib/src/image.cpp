@@ -1,7 +1,26 @@
 #include <envmap/error.h>
 #include <envmap/image.h>
+#include <sys/mman.h>
+
+#include <cstdlib>
+#include <new>
 
 namespace envmap {
+
+void* allocatePixels(size_t bytes) {
+    constexpr size_t kHuge = size_t(2) << 20;
+    void* p = nullptr;
+    if (bytes >= 4 * kHuge) {
+        if (posix_memalign(&p, kHuge, bytes) != 0) throw std::bad_alloc();
+        madvise(p, bytes, MADV_HUGEPAGE);  // advice only: ignored where unsupported
+        return p;
+    }
+    p = std::malloc(bytes ? bytes : 1);
+    if (!p) throw std::bad_alloc();
+    return p;
+}
+
+void freePixels(void* p) noexcept { std::free(p); }
 
 std::vector<std::string> defaultChannelNames(int c) {
     static const char* rgba[] = {"R", "G", "B", "A"};
@@ -18,6 +37,16 @@ Image::Image(int w, int h, int c, std::vector<std::string> names)
                                           "x" + std::to_string(c) + " is empty");
     if (channelNames.empty()) channelNames = defaultChannelNames(c);
     pixels.assign(static_cast<size_t>(w) * h * c, 0.0f);
+}
+
+Image Image::uninitialized(int w, int h, int c, std::vector<std::string> names) {
+    Image img(1, 1, c, std::move(names));
+    img.width = w;
+    img.height = h;
+    if (w <= 0 || h <= 0) throw Error(ErrorKind::Usage, "image size " + std::to_string(w) + "x" + std::to_string(h) + " is empty");
+    img.pixels = PixelBuffer();
+    img.pixels.resize(static_cast<size_t>(w) * h * c);
+    return img;
 }
 
 int Image::alphaChannel() const {

@@ -174,6 +174,12 @@ Jacobian Layout::jacobian(Vec2 p) const {
     return j;
 }
 
+Jacobian Layout::jacobianAt(Vec3 d) const {
+    if (identityFrame_) return localJacobianAt(d);
+    Jacobian j = localJacobianAt(toLocal_ * d);
+    return {toWorld_ * j.dx, toWorld_ * j.dy};
+}
+
 Vec3 Layout::extendedDirection(Vec2 p, int c) const {
     Vec3 local = localExtended(p, c);
     return identityFrame_ ? local : toWorld_ * local;
@@ -206,6 +212,13 @@ bool Layout::blockInterior(int i0, int j0) const {
             if (!localInside(c) || chart(c) != ch) return false;
         }
     return true;
+}
+
+bool Layout::texelPartial(int i, int j) const {
+    for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a)
+            if (!localInside({double(i + a), double(j + b)})) return true;
+    return false;
 }
 
 std::unique_ptr<Layout> Layout::resized(int width, int height) const {

@@ -1,3 +1,4 @@
+#include <envmap/flux.h>
 #include <envmap/parallel.h>
 #include <envmap/pyramid.h>
 
@@ -17,11 +18,22 @@ Pyramid::Pyramid(const Image& level0, const Layout& layout, int threads, int max
         const Layout& fine = this->layout(k - 1);
         const Image& src = image(k - 1);
         auto coarse = layout.resized(fine.width() / 2, fine.height() / 2);
-        Image dst(coarse->width(), coarse->height(), nc, level0.channelNames);
+        Image dst = Image::uninitialized(coarse->width(), coarse->height(), nc, level0.channelNames);
+        std::vector<double> rowFlux(k == 1 ? static_cast<size_t>(dst.height) * nc : 0, 0.0);
         parallelFor(dst.height, threads, [&](int J) {
             std::vector<double> om0(fine.width()), om1(fine.width()), acc(nc);
             fine.rowSolidAngles(2 * J, om0.data());
             fine.rowSolidAngles(2 * J + 1, om1.data());
+            if (k == 1) {
+                double* rf = &rowFlux[static_cast<size_t>(J) * nc];
+                for (int b = 0; b < 2; ++b)
+                    for (int i = 0; i < fine.width(); ++i) {
+                        const float* s = src.at(i, 2 * J + b);
+                        const double w = (b == 0 ? om0 : om1)[i];
+                        for (int c = 0; c < nc; ++c)
+                            if (std::isfinite(s[c])) rf[c] += w * s[c];
+                    }
+            }
             for (int I = 0; I < dst.width; ++I) {
                 std::fill(acc.begin(), acc.end(), 0.0);
                 double wsum = 0;
@@ -38,9 +50,15 @@ Pyramid::Pyramid(const Image& level0, const Layout& layout, int threads, int max
                 for (int c = 0; c < nc; ++c) o[c] = wsum > 0 ? static_cast<float>(acc[c] / wsum) : 0.0f;
             }
         });
+        if (k == 1) {
+            flux_.assign(nc, 0.0);
+            for (int J = 0; J < dst.height; ++J)
+                for (int c = 0; c < nc; ++c) flux_[c] += rowFlux[static_cast<size_t>(J) * nc + c];
+        }
         layouts_.push_back(std::move(coarse));
         images_.push_back(std::move(dst));
     }
+    if (flux_.empty()) flux_ = computeFlux(level0, layout, threads);
 }
 
 bool Pyramid::resolveTexel(int k, int i, int j, int c, int* ri, int* rj) const {
@@ -65,7 +83,7 @@ void Pyramid::bilinear(int k, Vec3 d, float* out) const {
     const Layout& L = layout(k);
     const Image& img = image(k);
     const int nc = img.channels;
-    const Vec2 p = L.position(d);
+    const Vec2 p = L.lookupPosition(d);
     const double x = p.x - 0.5, y = p.y - 0.5;
     const int i0 = static_cast<int>(std::floor(x)), j0 = static_cast<int>(std::floor(y));
     const float fx = static_cast<float>(x - i0), fy = static_cast<float>(y - j0);

@@ -11,6 +11,10 @@
 namespace envmap {
 namespace {
 
+// Taps at most one level texel apart, with a quarter-texel allowance so that footprints
+// barely above a texel (the common case of a same-resolution conversion) take one tap.
+constexpr double kTapSpacing = 1.0, kTapSlack = 0.25;
+
 // Source-pixel lengths of the output texel's two edges: columns of
 // F = (Js^T Js)^-1 Js^T Jo. Degenerate source Jacobians (a lat-long pole, a disc rim)
 // give an unbounded footprint, which the caller clamps.
@@ -23,7 +27,8 @@ void footprint(const Jacobian& js, const Jacobian& jo, double* a, double* b) {
     }
     auto column = [&](Vec3 t) {
         const double r1 = dot(js.dx, t), r2 = dot(js.dy, t);
-        return std::hypot((g22 * r1 - g12 * r2) / det, (g11 * r2 - g12 * r1) / det);
+        const double x = (g22 * r1 - g12 * r2) / det, y = (g11 * r2 - g12 * r1) / det;
+        return std::sqrt(x * x + y * y);
     };
     *a = column(jo.dx);
     *b = column(jo.dy);
@@ -73,10 +78,11 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
     const double maxLen = std::max(from.width(), from.height());
 
     ResampleResult res;
-    res.image = Image(to.width(), to.height(), nc, src.channelNames);
+    res.image = Image::uninitialized(to.width(), to.height(), nc, src.channelNames);
     res.image.metadata = src.metadata;
     Image& out = res.image;
     std::atomic<int> rowsDone{0};
+    std::vector<double> rowFlux(static_cast<size_t>(out.height) * nc, 0.0);
 
     parallelFor(out.height, threads, [&](int j) {
         std::vector<float> sample(nc);
@@ -86,6 +92,9 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
             Vec2 c{i + 0.5, j + 0.5};
             Vec3 d;
             int minTaps = 1;
+            if (filtered && to.texelPartial(i, j)) minTaps = 4;
+            std::fill(o, o + nc, 0.0f);
+            for (int k = 0; k < nc; ++k) o[k] = 0.0f;
             if (!to.direction(c, &d)) {
                 // A rim texel whose centre is outside the valid region still covers part
                 // of it (its solid angle is that part): integrate over the part inside.
@@ -103,21 +112,23 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
                 continue;
             }
             double a, b;
-            // The output side uses chords across the texel rather than the Jacobian at
-            // its centre: near singular rims (the mirror ball's) the texel is far larger
-            // than the centre derivative says.
-            const int ch = to.chart(c);
+            // Where the output's derivative diverges (the mirror ball's rim) a texel is far
+            // larger than the derivative at its centre says: use chords across it.
             const Vec2 mid{i + 0.5, j + 0.5};
-            const Jacobian chords{to.extendedDirection({mid.x + 0.5, mid.y}, ch) -
-                                      to.extendedDirection({mid.x - 0.5, mid.y}, ch),
-                                  to.extendedDirection({mid.x, mid.y + 0.5}, ch) -
-                                      to.extendedDirection({mid.x, mid.y - 0.5}, ch)};
-            const Jacobian js = from.jacobian(from.position(d));
+            Jacobian chords;
+            if (to.singularRim()) {
+                const int ch = to.chart(c);
+                chords = {to.extendedDirection({mid.x + 0.5, mid.y}, ch) - to.extendedDirection({mid.x - 0.5, mid.y}, ch),
+                          to.extendedDirection({mid.x, mid.y + 0.5}, ch) - to.extendedDirection({mid.x, mid.y - 0.5}, ch)};
+            } else {
+                chords = to.jacobian(c);
+            }
+            const Jacobian js = from.jacobianAt(d);
             footprint(js, chords, &a, &b);
             if (std::max(a, b) > 8) secantFootprint(from, d, chords, &a, &b);
             a = std::min(a, maxLen), b = std::min(b, maxLen);
             const double lmin = std::min(a, b), lmax = std::max(a, b);
-            int level = lmin >= 2 ? static_cast<int>(std::floor(std::log2(lmin))) - 1 : 0;
+            int level = lmin >= 2 ? std::ilogb(lmin) - 1 : 0;
             // Direction-space bound: a level's texels must not be larger, along their
             // longer side, than the output texel along its shorter side. This keeps the
             // level sensible where the source's pixel-space footprint is meaningless (the
@@ -126,13 +137,13 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
             const double outExtent = std::min(length(chords.dx), length(chords.dy));
             int dirLevel = maxLevel;
             if (srcExtent > 0 && outExtent > 0)
-                dirLevel = std::clamp(static_cast<int>(std::floor(std::log2(outExtent / srcExtent))), 0, maxLevel);
+                dirLevel = std::clamp(std::ilogb(std::min(outExtent / srcExtent, 1e30)), 0, maxLevel);
             level = std::min(level, dirLevel);
             while (lmax / std::ldexp(1.0, level) > cap && level < dirLevel) ++level;
             level = std::clamp(level, 0, maxLevel);
             const double scale = std::ldexp(1.0, level);
-            const int n = std::clamp(static_cast<int>(std::ceil(a / scale - 1e-9)), minTaps, cap);
-            const int m = std::clamp(static_cast<int>(std::ceil(b / scale - 1e-9)), minTaps, cap);
+            const int n = std::clamp(static_cast<int>(std::ceil(a / (kTapSpacing * scale) - kTapSlack)), minTaps, cap);
+            const int m = std::clamp(static_cast<int>(std::ceil(b / (kTapSpacing * scale) - kTapSlack)), minTaps, cap);
             if (n == 1 && m == 1 && opt.filter == Filter::Area) {
                 pyr.bilinear(level, d, o);
                 continue;
@@ -156,12 +167,24 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
                 pyr.bilinear(level, d, o);
             }
         }
+        // Output flux of this row, summed over rows in order below (thread-count independent).
+        std::vector<double> om(out.width);
+        to.rowSolidAngles(j, om.data());
+        double* rf = &rowFlux[static_cast<size_t>(j) * nc];
+        for (int i = 0; i < out.width; ++i) {
+            if (!(om[i] > 0)) continue;
+            const float* o = out.at(i, j);
+            for (int k = 0; k < nc; ++k)
+                if (std::isfinite(o[k])) rf[k] += om[i] * o[k];
+        }
         const int done = ++rowsDone;
         if (opt.progress) opt.progress(static_cast<double>(done) / out.height);
     });
 
-    res.fluxIn = computeFlux(src, from, threads);
-    res.fluxOut = computeFlux(out, to, threads);
+    res.fluxIn = pyr.flux();
+    res.fluxOut.assign(nc, 0.0);
+    for (int j = 0; j < out.height; ++j)
+        for (int k = 0; k < nc; ++k) res.fluxOut[k] += rowFlux[static_cast<size_t>(j) * nc + k];
     res.relativeFluxDifference = relativeFluxDifference(res.fluxIn, res.fluxOut);
     return res;
 }

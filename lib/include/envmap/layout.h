@@ -148,9 +148,14 @@ public:
     // every direction has a position, inside the valid region.
     Vec2 position(Vec3 d) const;
     bool inside(Vec2 p) const { return localInside(p); }
+    // position() for texture lookups: may trade exactness for speed (lat-long uses a
+    // polynomial atan2 good to 2e-8 rad, i.e. 1e-4 texel at 16K).
+    Vec2 lookupPosition(Vec3 d) const { return localLookupPosition(identityFrame_ ? d : toLocal_ * d); }
 
     // dD/dp at p (inside the valid region), world frame.
     Jacobian jacobian(Vec2 p) const;
+    // dD/dp at position(d), computed from d where that is cheaper (no trigonometry).
+    Jacobian jacobianAt(Vec3 d) const;
     // Solid angle per pixel^2 at p: |dD/dx x dD/dy|.
     double areaElement(Vec2 p) const { return localAreaElement(p); }
     // Exact solid angle of texel (i, j): the integral of the area element over the part of
@@ -172,6 +177,12 @@ public:
     // The nearest point of the valid region to p, within p's chart (p itself when inside):
     // where a rim texel that overlaps the region by a sliver is evaluated.
     virtual Vec2 nearestValid(Vec2 p) const { return p; }
+    // True when texel (i, j) lies partly outside the valid region (edge-sampled borders,
+    // disc rims): its average is over the part inside, which one central tap misses.
+    virtual bool texelPartial(int i, int j) const;
+    // True where dD/dp diverges at the rim (the mirror ball): first-order footprints
+    // underestimate texels there.
+    virtual bool singularRim() const { return false; }
     // The same layout at another image size, centre-sampled (pyramid levels).
     std::unique_ptr<Layout> resized(int width, int height) const;
     // Largest k such that the layout exists at (width >> k, height >> k) exactly.
@@ -180,6 +191,8 @@ public:
 protected:
     virtual bool localDirection(Vec2 p, Vec3* d) const = 0;
     virtual Vec2 localPosition(Vec3 d) const = 0;
+    virtual Vec2 localLookupPosition(Vec3 d) const { return localPosition(d); }
+    virtual Jacobian localJacobianAt(Vec3 d) const { return localJacobian(localPosition(d)); }
     virtual bool localInside(Vec2 p) const = 0;
     virtual Vec3 localExtended(Vec2 p, int c) const = 0;
     // Default: central differences of localExtended (double; error ~1e-10 relative).

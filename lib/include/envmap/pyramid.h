@@ -25,6 +25,9 @@ public:
     const Image& image(int k) const { return k == 0 ? *level0_ : images_[k]; }
     int channels() const { return level0_->channels; }
 
+    // Per-channel flux of level 0 (flux.h), accumulated while the first reduction is built.
+    const std::vector<double>& flux() const { return flux_; }
+
     // Bilinear reconstruction at level k (texel values at texel centres), out[channels].
     void bilinear(int k, Vec3 d, float* out) const;
     // The level-0 texel containing d.
@@ -39,6 +42,7 @@ private:
     const Layout* base_;
     std::vector<std::unique_ptr<Layout>> layouts_;  // [0] unused (base_)
     std::vector<Image> images_;                     // [0] unused (level0_)
+    std::vector<double> flux_;
 };
 
 }  // namespace envmap

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "../solid_angle.h"
 #include "factories.h"
 
 namespace envmap::detail {
@@ -65,8 +66,11 @@ double cornerArea(double a, double b) { return std::atan2(a * b, std::sqrt(a * a
 
 class Cube final : public Layout {
 public:
-    explicit Cube(const LayoutSpec& s) : Layout(s), arr_(arrangementTable(s.arrangement)) {
-        n_ = s.width / arr_.cellsX;
+    explicit Cube(const LayoutSpec& s)
+        : Layout(s),
+          arr_(arrangementTable(s.arrangement)),
+          n_(s.width / arr_.cellsX),
+          faceCache_(std::max(1, n_), [this](int i, int j) { return faceTexelSolidAngle(i, j); }) {
         if (n_ < 1 || n_ * arr_.cellsX != s.width || n_ * arr_.cellsY != s.height)
             throw Error(ErrorKind::Usage,
                         std::string("cube ") + arrangementName(s.arrangement) + " needs a " +
@@ -92,12 +96,24 @@ public:
     double texelSolidAngle(int i, int j) const override {
         const int f = chart({i + 0.5, j + 0.5});
         if (f < 0) return 0.0;
-        const double fx = i - n_ * (i / n_), fy = j - n_ * (j / n_);
+        // Every face has the same texel solid angles, symmetric under the face's mirror
+        // and diagonal symmetries: computed once per canonical texel.
+        return faceCache_.get(i - n_ * (i / n_), j - n_ * (j / n_));
+    }
+
+    double faceTexelSolidAngle(int fi, int fj) const {
+        const double fx = fi, fy = fj;
         const double x0 = std::max(fx, off_), x1 = std::min(fx + 1, n_ - off_);
         const double y0 = std::max(fy, off_), y1 = std::min(fy + 1, n_ - off_);
         if (x1 <= x0 || y1 <= y0) return 0.0;
         const double a0 = toFace(x0), a1 = toFace(x1), b0 = toFace(y0), b1 = toFace(y1);
         return cornerArea(a1, b1) - cornerArea(a0, b1) - cornerArea(a1, b0) + cornerArea(a0, b0);
+    }
+
+    bool texelPartial(int i, int j) const override {
+        if (!edge_) return false;
+        const int fi = i % n_, fj = j % n_;
+        return fi == 0 || fj == 0 || fi == n_ - 1 || fj == n_ - 1;
     }
 
     bool blockInterior(int i0, int j0) const override {
@@ -194,8 +210,9 @@ protected:
 
 private:
     Arrangement arr_;
-    const FaceAxes* axes_;
     int n_;
+    SymmetricTexelCache faceCache_;
+    const FaceAxes* axes_;
     bool edge_;
     double off_, sn_;
     int cellFace_[12];

@@ -52,6 +52,8 @@ public:
         std::fill(out, out + n_, texelSolidAngle(0, 0));
     }
 
+    bool texelPartial(int, int) const override { return false; }
+
 protected:
     double toUV(double x) const { return 2.0 * x / n_ - 1.0; }
 

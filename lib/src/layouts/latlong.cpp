@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "../fast_math.h"
 #include "factories.h"
 
 namespace envmap::detail {
@@ -44,6 +45,10 @@ public:
         if (edge_) out[0] = texelSolidAngle(0, j), out[width() - 1] = texelSolidAngle(width() - 1, j);
     }
 
+    bool texelPartial(int i, int j) const override {
+        return edge_ && (i == 0 || j == 0 || i == width() - 1 || j == height() - 1);
+    }
+
     bool blockInterior(int i0, int j0) const override {
         return i0 >= 0 && j0 >= 0 && i0 + 1 < width() && j0 + 1 < height();
     }
@@ -74,6 +79,22 @@ protected:
         u -= std::floor(u);
         const double v = 0.5 - l / kPi;
         return {u * sx_ + off_, v * sy_ + off_};
+    }
+    Vec2 localLookupPosition(Vec3 d) const override {
+        const double a = fastAtan2(d.x, d.z);
+        const double l = fastAtan2(d.y, std::sqrt(d.x * d.x + d.z * d.z));
+        double u = (a - a0_) / a1_;
+        u -= std::floor(u);
+        return {u * sx_ + off_, (0.5 - l / kPi) * sy_ + off_};
+    }
+    // The same derivative as localJacobian, from D itself: cos(lat) = |(Dx, Dz)|,
+    // (sin a, cos a) = (Dx, Dz)/cos(lat), sin(lat) = Dy.
+    Jacobian localJacobianAt(Vec3 d) const override {
+        const double da = a1_ / sx_, dl = -kPi / sy_;
+        const double cl = std::sqrt(d.x * d.x + d.z * d.z);
+        if (cl < 1e-300) return localJacobian(localPosition(d));
+        const double sa = d.x / cl, ca = d.z / cl, sl = d.y;
+        return {{da * d.z, 0.0, -da * d.x}, {-dl * sa * sl, dl * cl, -dl * ca * sl}};
     }
     Jacobian localJacobian(Vec2 p) const override {
         const double a = lon(p.x), l = lat(p.y);

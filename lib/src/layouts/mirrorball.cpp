@@ -24,6 +24,7 @@ class MirrorBall final : public DiscLayout {
 public:
     explicit MirrorBall(const LayoutSpec& s)
         : DiscLayout(s, {mirrorTheta, mirrorRadius, mirrorDensity}) {}
+    bool singularRim() const override { return true; }  // dtheta/dr = 2/sqrt(1 - r^2)
 };
 
 }  // namespace

@@ -27,6 +27,8 @@ public:
 
     double texelSolidAngle(int i, int j) const override { return cache_.get(i, j); }
 
+    bool texelPartial(int, int) const override { return false; }
+
 protected:
     double toUV(double x) const { return 2.0 * x / n_ - 1.0; }
 
