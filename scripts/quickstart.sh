@@ -7,6 +7,6 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/build.sh"
 mkdir -p "$root/out"
 out="$root/out/sky_cube_hcross.exr"
-"$root/build/envmap" to-cube "$root/sample_maps/sky_probe.hdr" "$out" \
-    --arrangement hcross --size 128 --force --verbose
+"$root/build/tools/envmap" to-cube "$root/sample_maps/sky_probe.exr" "$out" \
+    --arrangement hcross --force --verbose
 echo "envmap: wrote $out"

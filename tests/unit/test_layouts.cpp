@@ -171,8 +171,9 @@ TEST(Layouts, TexelSolidAnglesSumTo4Pi) {
                     sum += row[i];
                 }
             }
-            const double tol = isCircular(spec.kind) ? 1e-4 : 1e-6;
-            EXPECT_NEAR(sum / (4 * kPi), 1.0, tol) << name(spec);
+            // Issue 2 asks for 1e-6 (1e-4 circular); the closed forms and the split
+            // Gauss-Legendre rim integration reach 2e-13.
+            EXPECT_NEAR(sum / (4 * kPi), 1.0, 1e-10) << name(spec);
         }
     }
 }
