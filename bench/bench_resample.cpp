@@ -24,17 +24,20 @@ const Source& source(LayoutKind k, int size) {
     auto it = cache.find(key);
     if (it == cache.end()) {
         Source s;
-        s.layout = makeLayout(LayoutSpec::withSize(k, size, Convention::GL, CubeArrangement::HStrip));
+        s.layout =
+            makeLayout(LayoutSpec::withSize(k, size, Convention::GL, CubeArrangement::HStrip));
         s.image = rasterize(proceduralSky(), *s.layout, 1);
         it = cache.emplace(key, std::move(s)).first;
     }
     return it->second;
 }
 
-void convert(benchmark::State& st, LayoutKind from, int fromSize, LayoutKind to, int toSize, Filter f) {
+void convert(benchmark::State& st, LayoutKind from, int fromSize, LayoutKind to, int toSize,
+             Filter f) {
     const Source& src = source(from, fromSize);
     // Cubes as six faces side by side (hstrip): no empty cross cells in the count.
-    auto dst = makeLayout(LayoutSpec::withSize(to, toSize, Convention::GL, CubeArrangement::HStrip));
+    auto dst =
+        makeLayout(LayoutSpec::withSize(to, toSize, Convention::GL, CubeArrangement::HStrip));
     ResampleOptions o;
     o.filter = f;
     o.threads = static_cast<int>(st.range(0));
@@ -49,13 +52,26 @@ void convert(benchmark::State& st, LayoutKind from, int fromSize, LayoutKind to,
 }  // namespace
 
 // 4096x2048 float RGB lat-long -> six 1024 faces (the README's headline conversion)
-BENCHMARK_CAPTURE(convert, latlong4096_to_cube1024_area, LayoutKind::LatLong, 2048, LayoutKind::Cube, 1024, Filter::Area)
-    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(convert, latlong4096_to_cube1024_bilinear, LayoutKind::LatLong, 2048, LayoutKind::Cube, 1024, Filter::Bilinear)
-    ->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(convert, cube1024_to_latlong4096_area, LayoutKind::Cube, 1024, LayoutKind::LatLong, 2048, Filter::Area)
-    ->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(convert, angular1000_to_cube512_area, LayoutKind::Angular, 1000, LayoutKind::Cube, 512, Filter::Area)
-    ->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(convert, latlong4096_to_cube1024_area, LayoutKind::LatLong, 2048,
+                  LayoutKind::Cube, 1024, Filter::Area)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(convert, latlong4096_to_cube1024_bilinear, LayoutKind::LatLong, 2048,
+                  LayoutKind::Cube, 1024, Filter::Bilinear)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(convert, cube1024_to_latlong4096_area, LayoutKind::Cube, 1024,
+                  LayoutKind::LatLong, 2048, Filter::Area)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(convert, angular1000_to_cube512_area, LayoutKind::Angular, 1000, LayoutKind::Cube,
+                  512, Filter::Area)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

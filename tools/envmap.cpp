@@ -1,11 +1,11 @@
 // envmap command line: parses options, calls one library function per subcommand, prints.
-#include <CLI/CLI.hpp>
 #include <envmap/convert.h>
 #include <envmap/error.h>
 #include <envmap/generate.h>
 #include <envmap/info.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -27,7 +27,8 @@ std::vector<std::string> layoutNames() {
     for (LayoutKind k : allLayoutKinds()) v.push_back(layoutName(k));
     return v;
 }
-const std::vector<std::string> kArrangements = {"hcross", "vcross", "hstrip", "vstrip", "3x2", "exr", "faces"};
+const std::vector<std::string> kArrangements = {"hcross", "vcross", "hstrip", "vstrip",
+                                                "3x2",    "exr",    "faces"};
 const std::vector<std::string> kConventions = {"gl", "openexr", "zup"};
 const std::vector<std::string> kFilters = {"area", "gaussian", "bilinear", "nearest"};
 
@@ -37,8 +38,10 @@ size_t parseBytes(const std::string& s) {
     const double v = std::stod(s, &pos);
     const std::string unit = s.substr(pos);
     double mul = 1 << 20;
-    if (unit == "G" || unit == "GiB" || unit == "g") mul = double(1 << 30);
-    else if (unit == "K" || unit == "KiB" || unit == "k") mul = 1 << 10;
+    if (unit == "G" || unit == "GiB" || unit == "g")
+        mul = double(1 << 30);
+    else if (unit == "K" || unit == "KiB" || unit == "k")
+        mul = 1 << 10;
     else if (!unit.empty() && unit != "M" && unit != "MiB" && unit != "m")
         throw Error(ErrorKind::Usage, "--max-memory: unknown unit '" + unit + "' (use M or G)");
     if (!(v > 0)) throw Error(ErrorKind::Usage, "--max-memory must be positive");
@@ -47,24 +50,26 @@ size_t parseBytes(const std::string& s) {
 
 // A progress bar on stderr, only on a terminal and only once the work has run a second.
 class Progress {
-public:
-    explicit Progress(bool enabled) : enabled_(enabled && isatty(2)), start_(std::chrono::steady_clock::now()) {}
+  public:
+    explicit Progress(bool enabled)
+        : enabled_(enabled && isatty(2)), start_(std::chrono::steady_clock::now()) {}
     void operator()(double f) {
         if (!enabled_) return;
         std::lock_guard<std::mutex> lock(m_);
-        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        const double t =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
         if (t < 1.0 || (f < 1.0 && t - last_ < 0.1)) return;
         last_ = t;
         const int w = 30, n = static_cast<int>(f * w);
-        std::fprintf(stderr, "\r  resampling [%s%s] %3d%%", std::string(n, '#').c_str(), std::string(w - n, ' ').c_str(),
-                     static_cast<int>(f * 100));
+        std::fprintf(stderr, "\r  resampling [%s%s] %3d%%", std::string(n, '#').c_str(),
+                     std::string(w - n, ' ').c_str(), static_cast<int>(f * 100));
         shown_ = true;
     }
     ~Progress() {
         if (shown_) std::fprintf(stderr, "\n");
     }
 
-private:
+  private:
     bool enabled_, shown_ = false;
     double last_ = 0;
     std::mutex m_;
@@ -72,23 +77,42 @@ private:
 };
 
 struct ConvertArgs {
-    std::string input, output, from, fromConvention, fromArrangement, convention = "gl", arrangement, filter = "area",
-        rotate, format = "auto", compression, nan = "keep", colourIn, colourOut, ocioConfig, maxMemory;
+    std::string input, output, from, fromConvention, fromArrangement,
+        convention = "gl", arrangement, filter = "area", rotate, format = "auto", compression,
+        nan = "keep", colourIn, colourOut, ocioConfig, maxMemory;
     int size = 0, width = 0, threads = 0;
     double exposure = 0;
-    bool flip = false, force = false, verbose = false, quiet = false, json = false, equalArea = false;
+    bool flip = false, force = false, verbose = false, quiet = false, json = false,
+         equalArea = false;
 };
 
 void addConvertOptions(CLI::App* c, ConvertArgs& a, bool cube, bool latlong, bool octa) {
-    c->add_option("INPUT", a.input, "input map (or a pattern with {face} for six cube faces, {half} for paraboloid halves)")->required();
-    c->add_option("OUTPUT", a.output, "output file (the format follows the extension; {face} / {half} patterns allowed)")->required();
-    c->add_option("--from", a.from, "input layout, overriding detection: " + joinedNames(layoutNames()));
-    c->add_option("--from-convention", a.fromConvention, "input convention: gl, openexr, zup (default: detected, else gl)");
-    c->add_option("--from-arrangement", a.fromArrangement, "input cube arrangement (default: from the aspect ratio)");
-    c->add_option("--size", a.size, latlong ? "output height (width = 2 x size)" : "output face / disc / square / hemisphere side (default: keep the source's angular resolution)");
+    c->add_option(
+         "INPUT", a.input,
+         "input map (or a pattern with {face} for six cube faces, {half} for paraboloid halves)")
+        ->required();
+    c->add_option(
+         "OUTPUT", a.output,
+         "output file (the format follows the extension; {face} / {half} patterns allowed)")
+        ->required();
+    c->add_option("--from", a.from,
+                  "input layout, overriding detection: " + joinedNames(layoutNames()));
+    c->add_option("--from-convention", a.fromConvention,
+                  "input convention: gl, openexr, zup (default: detected, else gl)");
+    c->add_option("--from-arrangement", a.fromArrangement,
+                  "input cube arrangement (default: from the aspect ratio)");
+    c->add_option("--size", a.size,
+                  latlong ? "output height (width = 2 x size)"
+                          : "output face / disc / square / hemisphere side (default: keep the "
+                            "source's angular resolution)");
     if (latlong) c->add_option("--width", a.width, "output width (height = width / 2)");
-    if (cube) c->add_option("--arrangement", a.arrangement, "hcross, vcross, hstrip, vstrip, 3x2, exr (OpenEXR N x 6N), or faces (use {face} in OUTPUT)");
-    if (octa) c->add_flag("--equal-area", a.equalArea, "equal-area octahedral (Clarberg; pbrt-v4's layout)");
+    if (cube)
+        c->add_option("--arrangement", a.arrangement,
+                      "hcross, vcross, hstrip, vstrip, 3x2, exr (OpenEXR N x 6N), or faces (use "
+                      "{face} in OUTPUT)");
+    if (octa)
+        c->add_flag("--equal-area", a.equalArea,
+                    "equal-area octahedral (Clarberg; pbrt-v4's layout)");
     c->add_option("--convention", a.convention, "output convention: gl (default), openexr, zup");
     c->add_option("--rotate", a.rotate, "rotate the environment: yaw,pitch,roll in degrees");
     c->add_flag("--flip", a.flip, "mirror the environment (inside/outside view)");
@@ -96,12 +120,16 @@ void addConvertOptions(CLI::App* c, ConvertArgs& a, bool cube, bool latlong, boo
     c->add_option("--filter", a.filter, "area (default), gaussian, bilinear, nearest");
     c->add_option("--threads", a.threads, "worker threads (default: all cores)");
     c->add_option("--format", a.format, "output pixel type: auto, half, float, uint8, uint16");
-    c->add_option("--compression", a.compression, "EXR compression: none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab");
+    c->add_option("--compression", a.compression,
+                  "EXR compression: none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab");
     c->add_option("--nan", a.nan, "non-finite input texels: keep (default), zero, neighbors");
-    c->add_option("--colorspace-in", a.colourIn, "input colour space (OpenColorIO), converted to scene_linear");
-    c->add_option("--colorspace-out", a.colourOut, "output colour space (OpenColorIO), from scene_linear");
+    c->add_option("--colorspace-in", a.colourIn,
+                  "input colour space (OpenColorIO), converted to scene_linear");
+    c->add_option("--colorspace-out", a.colourOut,
+                  "output colour space (OpenColorIO), from scene_linear");
     c->add_option("--ocio-config", a.ocioConfig, "OpenColorIO config file (default: $OCIO)");
-    c->add_option("--max-memory", a.maxMemory, "memory budget for one image, e.g. 2G (default: half the RAM)");
+    c->add_option("--max-memory", a.maxMemory,
+                  "memory budget for one image, e.g. 2G (default: half the RAM)");
     c->add_flag("--force", a.force, "replace an existing output");
     c->add_flag("-v,--verbose", a.verbose, "print the layouts, flux difference and timings");
     c->add_flag("-q,--quiet", a.quiet, "print nothing but errors");
@@ -109,17 +137,25 @@ void addConvertOptions(CLI::App* c, ConvertArgs& a, bool cube, bool latlong, boo
 }
 
 template <class T, class F>
-T parseOrThrow(const std::string& what, const std::string& v, F parse, const std::vector<std::string>& names) {
+T parseOrThrow(const std::string& what, const std::string& v, F parse,
+               const std::vector<std::string>& names) {
     auto r = parse(v);
-    if (!r) throw Error(ErrorKind::Usage, what + ": unknown value '" + v + "' (one of: " + joinedNames(names) + ")");
+    if (!r)
+        throw Error(ErrorKind::Usage,
+                    what + ": unknown value '" + v + "' (one of: " + joinedNames(names) + ")");
     return *r;
 }
 
 LayoutHints parseHints(const std::string& from, const std::string& conv, const std::string& arr) {
     LayoutHints h;
-    if (!from.empty()) h.kind = parseOrThrow<LayoutKind>("--from", from, parseLayoutName, layoutNames());
-    if (!conv.empty()) h.convention = parseOrThrow<Convention>("--from-convention", conv, parseConvention, kConventions);
-    if (!arr.empty()) h.arrangement = parseOrThrow<CubeArrangement>("--from-arrangement", arr, parseArrangement, kArrangements);
+    if (!from.empty())
+        h.kind = parseOrThrow<LayoutKind>("--from", from, parseLayoutName, layoutNames());
+    if (!conv.empty())
+        h.convention =
+            parseOrThrow<Convention>("--from-convention", conv, parseConvention, kConventions);
+    if (!arr.empty())
+        h.arrangement = parseOrThrow<CubeArrangement>("--from-arrangement", arr, parseArrangement,
+                                                      kArrangements);
     return h;
 }
 
@@ -155,12 +191,16 @@ int runConvert(LayoutKind to, const ConvertArgs& a) {
         if (a.width % 2) throw Error(ErrorKind::Usage, "--width must be even (lat-long is 2:1)");
         o.size = a.width / 2;
     }
-    if (a.size < 0 || a.width < 0) throw Error(ErrorKind::Usage, "--size and --width must be positive");
-    o.toConvention = parseOrThrow<Convention>("--convention", a.convention, parseConvention, kConventions);
+    if (a.size < 0 || a.width < 0)
+        throw Error(ErrorKind::Usage, "--size and --width must be positive");
+    o.toConvention =
+        parseOrThrow<Convention>("--convention", a.convention, parseConvention, kConventions);
     if (!a.arrangement.empty() && a.arrangement != "faces")
-        o.toArrangement = parseOrThrow<CubeArrangement>("--arrangement", a.arrangement, parseArrangement, kArrangements);
+        o.toArrangement = parseOrThrow<CubeArrangement>("--arrangement", a.arrangement,
+                                                        parseArrangement, kArrangements);
     if (a.arrangement == "faces" && !isFacePattern(a.output))
-        throw Error(ErrorKind::Usage, "--arrangement faces needs {face} in OUTPUT, e.g. out_{face}.exr");
+        throw Error(ErrorKind::Usage,
+                    "--arrangement faces needs {face} in OUTPUT, e.g. out_{face}.exr");
     o.rotate = parseRotation(a.rotate, a.flip);
     o.exposure = a.exposure;
     o.resample.filter = parseOrThrow<Filter>("--filter", a.filter, parseFilter, kFilters);
@@ -169,7 +209,8 @@ int runConvert(LayoutKind to, const ConvertArgs& a) {
     o.colourspaceIn = a.colourIn;
     o.colourspaceOut = a.colourOut;
     o.ocioConfig = a.ocioConfig;
-    o.write.type = parseOrThrow<PixelType>("--format", a.format, parsePixelType, {"auto", "half", "float", "uint8", "uint16"});
+    o.write.type = parseOrThrow<PixelType>("--format", a.format, parsePixelType,
+                                           {"auto", "half", "float", "uint8", "uint16"});
     o.write.compression = a.compression;
     o.write.overwrite = a.force;
     if (!a.maxMemory.empty()) o.maxBytes = parseBytes(a.maxMemory);
@@ -189,19 +230,25 @@ int runConvert(LayoutKind to, const ConvertArgs& a) {
         j["flux_out"] = r.fluxOut;
         j["relative_flux_difference"] = r.relativeFluxDifference;
         j["non_finite_texels"] = r.nonFinite;
-        j["seconds"] = {{"read", r.secondsRead}, {"resample", r.secondsResample}, {"write", r.secondsWrite}};
+        j["seconds"] = {
+            {"read", r.secondsRead}, {"resample", r.secondsResample}, {"write", r.secondsWrite}};
         std::cout << j.dump(2) << "\n";
         return 0;
     }
     if (a.quiet) return 0;
     if (r.nonFinite > 0)
-        std::cerr << "envmap: warning: " << a.input << ": " << r.nonFinite << " texels with NaN/Inf ("
-                  << (a.nan == "keep" ? "kept; --nan zero or --nan neighbors replaces them" : "replaced") << ")\n";
+        std::cerr << "envmap: warning: " << a.input << ": " << r.nonFinite
+                  << " texels with NaN/Inf ("
+                  << (a.nan == "keep" ? "kept; --nan zero or --nan neighbors replaces them"
+                                      : "replaced")
+                  << ")\n";
     if (a.verbose) {
-        std::printf("%s: %s [%s]\n", a.input.c_str(), r.source.spec.describe().c_str(), r.source.reason.c_str());
+        std::printf("%s: %s [%s]\n", a.input.c_str(), r.source.spec.describe().c_str(),
+                    r.source.reason.c_str());
         std::printf("  -> %s, %s\n", r.target.describe().c_str(), pixelTypeName(r.outputType));
         std::printf("  flux difference %.3e (relative, worst channel)\n", r.relativeFluxDifference);
-        std::printf("  read %.3f s, resample %.3f s, write %.3f s\n", r.secondsRead, r.secondsResample, r.secondsWrite);
+        std::printf("  read %.3f s, resample %.3f s, write %.3f s\n", r.secondsRead,
+                    r.secondsResample, r.secondsWrite);
     }
     for (const auto& out : r.outputs) std::printf("%s\n", out.c_str());
     return 0;
@@ -211,14 +258,17 @@ int runConvert(LayoutKind to, const ConvertArgs& a) {
 
 int main(int argc, char** argv) {
     installSignalCleanup();
-    CLI::App app{"envmap: convert HDR environment maps between layouts with filtered inverse mapping"};
+    CLI::App app{
+        "envmap: convert HDR environment maps between layouts with filtered inverse mapping"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "envmap 0.1.0");
 
     std::string infoPath, infoFrom, infoConv, infoArr;
     bool infoJson = false;
-    auto* info = app.add_subcommand("info", "print the layout, size, channels, value range, NaN/Inf count and flux");
-    info->add_option("FILE", infoPath, "environment map (or a {face} / {half} pattern)")->required();
+    auto* info = app.add_subcommand(
+        "info", "print the layout, size, channels, value range, NaN/Inf count and flux");
+    info->add_option("FILE", infoPath, "environment map (or a {face} / {half} pattern)")
+        ->required();
     info->add_option("--from", infoFrom, "layout, overriding detection");
     info->add_option("--from-convention", infoConv, "convention: gl, openexr, zup");
     info->add_option("--from-arrangement", infoArr, "cube arrangement");
@@ -230,18 +280,22 @@ int main(int argc, char** argv) {
         const char* help;
     };
     const Target targets[] = {
-        {"to-cube", LayoutKind::Cube, "convert to a cube map (cross, strip, 3x2, OpenEXR cube or six files)"},
+        {"to-cube", LayoutKind::Cube,
+         "convert to a cube map (cross, strip, 3x2, OpenEXR cube or six files)"},
         {"to-latlong", LayoutKind::LatLong, "convert to a lat-long (equirectangular) map"},
         {"to-angular", LayoutKind::Angular, "convert to an angular light probe (Debevec)"},
         {"to-mirrorball", LayoutKind::MirrorBall, "convert to a mirror ball (OpenGL sphere map)"},
-        {"to-paraboloid", LayoutKind::Paraboloid, "convert to a dual paraboloid (front | back, or {half} files)"},
-        {"to-octahedral", LayoutKind::Octahedral, "convert to an octahedral map (--equal-area for Clarberg's)"},
+        {"to-paraboloid", LayoutKind::Paraboloid,
+         "convert to a dual paraboloid (front | back, or {half} files)"},
+        {"to-octahedral", LayoutKind::Octahedral,
+         "convert to an octahedral map (--equal-area for Clarberg's)"},
     };
     std::vector<ConvertArgs> args(std::size(targets));
     std::vector<CLI::App*> subs;
     for (size_t k = 0; k < std::size(targets); ++k) {
         auto* c = app.add_subcommand(targets[k].name, targets[k].help);
-        addConvertOptions(c, args[k], targets[k].kind == LayoutKind::Cube, targets[k].kind == LayoutKind::LatLong,
+        addConvertOptions(c, args[k], targets[k].kind == LayoutKind::Cube,
+                          targets[k].kind == LayoutKind::LatLong,
                           targets[k].kind == LayoutKind::Octahedral);
         subs.push_back(c);
     }
@@ -249,7 +303,8 @@ int main(int argc, char** argv) {
     GenerateOptions gen;
     std::string genLayout = "latlong", genConv = "gl", genArr = "hcross", genSun;
     double sunElev = -1, sunAzim = -1000;
-    auto* g = app.add_subcommand("generate", "render a procedural HDR sky with a sun into any layout");
+    auto* g =
+        app.add_subcommand("generate", "render a procedural HDR sky with a sun into any layout");
     g->add_option("OUTPUT", gen.output, "output file")->required();
     g->add_option("--layout", genLayout, "layout: " + joinedNames(layoutNames()));
     g->add_option("--size", gen.size, "size (lat-long height; face / disc / square side)");
@@ -258,7 +313,8 @@ int main(int argc, char** argv) {
     g->add_option("--sun-elevation", sunElev, "sun elevation in degrees");
     g->add_option("--sun-azimuth", sunAzim, "sun azimuth in degrees from +Z towards +X");
     g->add_option("--sun-radiance", gen.sky.sunRadiance, "sun radiance");
-    g->add_flag("--grid", gen.sky.orientationGrid, "draw a 15-degree grid and coloured axis markers");
+    g->add_flag("--grid", gen.sky.orientationGrid,
+                "draw a 15-degree grid and coloured axis markers");
     g->add_option("--supersample", gen.supersample, "samples per texel axis");
     bool genForce = false;
     std::string genFormat = "auto";
@@ -289,18 +345,25 @@ int main(int argc, char** argv) {
         for (size_t k = 0; k < subs.size(); ++k)
             if (*subs[k]) return runConvert(targets[k].kind, args[k]);
         if (*g) {
-            gen.layout.kind = parseOrThrow<LayoutKind>("--layout", genLayout, parseLayoutName, layoutNames());
-            gen.layout.convention = parseOrThrow<Convention>("--convention", genConv, parseConvention, kConventions);
-            gen.layout.arrangement = parseOrThrow<CubeArrangement>("--arrangement", genArr, parseArrangement, kArrangements);
+            gen.layout.kind =
+                parseOrThrow<LayoutKind>("--layout", genLayout, parseLayoutName, layoutNames());
+            gen.layout.convention =
+                parseOrThrow<Convention>("--convention", genConv, parseConvention, kConventions);
+            gen.layout.arrangement = parseOrThrow<CubeArrangement>("--arrangement", genArr,
+                                                                   parseArrangement, kArrangements);
             if (gen.size <= 0) throw Error(ErrorKind::Usage, "--size must be positive");
             if (sunElev > -1 || sunAzim > -1000) {
-                const double e = (sunElev > -1 ? sunElev : 35.0) * kPi / 180, az = (sunAzim > -1000 ? sunAzim : 140.0) * kPi / 180;
-                gen.sky.sunDirection = {std::cos(e) * std::sin(az), std::sin(e), std::cos(e) * std::cos(az)};
+                const double e = (sunElev > -1 ? sunElev : 35.0) * kPi / 180,
+                             az = (sunAzim > -1000 ? sunAzim : 140.0) * kPi / 180;
+                gen.sky.sunDirection = {std::cos(e) * std::sin(az), std::sin(e),
+                                        std::cos(e) * std::cos(az)};
             }
             gen.write.overwrite = genForce;
-            gen.write.type = parseOrThrow<PixelType>("--format", genFormat, parsePixelType, {"auto", "half", "float", "uint8", "uint16"});
+            gen.write.type = parseOrThrow<PixelType>("--format", genFormat, parsePixelType,
+                                                     {"auto", "half", "float", "uint8", "uint16"});
             const auto flux = generateFile(gen);
-            std::printf("%s (flux %.4f %.4f %.4f)\n", gen.output.c_str(), flux[0], flux[1], flux[2]);
+            std::printf("%s (flux %.4f %.4f %.4f)\n", gen.output.c_str(), flux[0], flux[1],
+                        flux[2]);
             return 0;
         }
     } catch (const Error& e) {

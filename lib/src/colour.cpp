@@ -25,8 +25,8 @@ void applyProcessor(Image& img, const OCIO::ConstProcessorRcPtr& proc) {
     }
     auto cpu = proc->getDefaultCPUProcessor();
     const ptrdiff_t px = static_cast<ptrdiff_t>(img.channels) * sizeof(float);
-    OCIO::PackedImageDesc desc(img.pixels.data(), img.width, img.height, 3, OCIO::BIT_DEPTH_F32, sizeof(float), px,
-                               px * img.width);
+    OCIO::PackedImageDesc desc(img.pixels.data(), img.width, img.height, 3, OCIO::BIT_DEPTH_F32,
+                               sizeof(float), px, px * img.width);
     cpu->apply(desc);
 }
 
@@ -42,10 +42,15 @@ OCIO::ConstProcessorRcPtr srgbProcessor(OCIO::TransformDirection dir) {
 
 }  // namespace
 
-void srgbToLinear(Image& img) { applyProcessor(img, srgbProcessor(OCIO::TRANSFORM_DIR_FORWARD)); }
-void linearToSrgb(Image& img) { applyProcessor(img, srgbProcessor(OCIO::TRANSFORM_DIR_INVERSE)); }
+void srgbToLinear(Image& img) {
+    applyProcessor(img, srgbProcessor(OCIO::TRANSFORM_DIR_FORWARD));
+}
+void linearToSrgb(Image& img) {
+    applyProcessor(img, srgbProcessor(OCIO::TRANSFORM_DIR_INVERSE));
+}
 
-void convertColourSpace(Image& img, const std::string& from, const std::string& to, const std::string& configPath) {
+void convertColourSpace(Image& img, const std::string& from, const std::string& to,
+                        const std::string& configPath) {
     if (from == to) return;
     OCIO::ConstConfigRcPtr config;
     try {
@@ -54,8 +59,9 @@ void convertColourSpace(Image& img, const std::string& from, const std::string& 
         } else {
             const char* env = std::getenv("OCIO");
             if (!env || !*env)
-                throw Error(ErrorKind::Usage, "colour space conversion " + from + " -> " + to +
-                                                  " needs an OpenColorIO config: pass --ocio-config or set $OCIO");
+                throw Error(ErrorKind::Usage,
+                            "colour space conversion " + from + " -> " + to +
+                                " needs an OpenColorIO config: pass --ocio-config or set $OCIO");
             config = OCIO::Config::CreateFromEnv();
         }
         applyProcessor(img, config->getProcessor(from.c_str(), to.c_str()));

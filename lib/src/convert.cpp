@@ -11,9 +11,12 @@ namespace envmap {
 
 const char* nanPolicyName(NanPolicy p) {
     switch (p) {
-        case NanPolicy::Keep: return "keep";
-        case NanPolicy::Zero: return "zero";
-        case NanPolicy::Neighbors: return "neighbors";
+        case NanPolicy::Keep:
+            return "keep";
+        case NanPolicy::Zero:
+            return "zero";
+        case NanPolicy::Neighbors:
+            return "neighbors";
     }
     return "?";
 }
@@ -103,8 +106,8 @@ size_t handleNonFinite(Image& img, NanPolicy policy) {
     return bad;
 }
 
-Image readEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes, Detection* det,
-                      FileInfo* info) {
+Image readEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes,
+                      Detection* det, FileInfo* info) {
     ReadOptions ro;
     ro.maxBytes = maxBytes;
     Image img;
@@ -117,6 +120,8 @@ Image readEnvironment(const std::string& path, const LayoutHints& hints, size_t 
         img = readParaboloidHalves(path, ro, info);
         h.kind = LayoutKind::Paraboloid;
     } else {
+        const FileInfo header = readFileInfo(path);
+        checkLayoutShape(header.width, header.height, path, h);
         img = readImage(path, ro, info);
     }
     *det = detectLayout(img, path, h);
@@ -131,7 +136,8 @@ ConvertReport convertFile(const ConvertOptions& o) {
     const auto outputs = expandOutputs(o.output, o.to);
     for (const auto& out : outputs) {
         if (sameFile(out, o.input) || out == o.input)
-            throw Error(ErrorKind::Usage, out + ": is the input; envmap never overwrites its input");
+            throw Error(ErrorKind::Usage,
+                        out + ": is the input; envmap never overwrites its input");
         if (!o.write.overwrite && fs::exists(out))
             throw Error(ErrorKind::Output, out + ": exists (use --force to replace it)");
     }
@@ -140,7 +146,8 @@ ConvertReport convertFile(const ConvertOptions& o) {
     rep.secondsRead = seconds(t0);
 
     // Colour: to scene-linear before any filtering.
-    const bool integerInput = rep.inputInfo.type == PixelType::UInt8 || rep.inputInfo.type == PixelType::UInt16;
+    const bool integerInput =
+        rep.inputInfo.type == PixelType::UInt8 || rep.inputInfo.type == PixelType::UInt16;
     // The working space is the config's scene_linear role.
     if (!o.colourspaceIn.empty()) {
         convertColourSpace(src, o.colourspaceIn, "scene_linear", o.ocioConfig);
@@ -157,9 +164,10 @@ ConvertReport convertFile(const ConvertOptions& o) {
     LayoutSpec ts;
     ts.kind = o.to;
     ts.convention = o.toConvention;
-    ts.arrangement = o.toArrangement.value_or(o.toConvention == Convention::OpenEXR ? CubeArrangement::OpenEXR
-                                                                                     : CubeArrangement::HCross);
-    if (o.to == LayoutKind::Cube && isFacePattern(o.output)) ts.arrangement = CubeArrangement::HStrip;
+    ts.arrangement = o.toArrangement.value_or(
+        o.toConvention == Convention::OpenEXR ? CubeArrangement::OpenEXR : CubeArrangement::HCross);
+    if (o.to == LayoutKind::Cube && isFacePattern(o.output))
+        ts.arrangement = CubeArrangement::HStrip;
     const int size = o.size > 0 ? o.size : matchingSize(*from, o.to);
     {
         LayoutSpec sized = LayoutSpec::withSize(ts.kind, size, ts.convention, ts.arrangement);
@@ -169,9 +177,10 @@ ConvertReport convertFile(const ConvertOptions& o) {
     const double outBytes = double(ts.width) * ts.height * src.channels * sizeof(float);
     const size_t budget = o.maxBytes ? o.maxBytes : defaultMemoryBudget();
     if (outBytes > double(budget))
-        throw Error(ErrorKind::Usage, "output " + std::to_string(ts.width) + "x" + std::to_string(ts.height) +
-                                          " needs " + std::to_string(static_cast<long long>(outBytes / (1 << 20))) +
-                                          " MiB, over the memory budget (--max-memory)");
+        throw Error(ErrorKind::Usage,
+                    "output " + std::to_string(ts.width) + "x" + std::to_string(ts.height) +
+                        " needs " + std::to_string(static_cast<long long>(outBytes / (1 << 20))) +
+                        " MiB, over the memory budget (--max-memory)");
     auto to = makeLayout(ts);
     rep.target = ts;
 
@@ -199,9 +208,12 @@ ConvertReport convertFile(const ConvertOptions& o) {
     }
 
     auto t2 = std::chrono::steady_clock::now();
-    if (o.to == LayoutKind::Cube && isFacePattern(o.output)) writeCubeFaces(o.output, out, wo);
-    else if (o.to == LayoutKind::Paraboloid && isHalfPattern(o.output)) writeParaboloidHalves(o.output, out, wo);
-    else writeImage(o.output, out, wo);
+    if (o.to == LayoutKind::Cube && isFacePattern(o.output))
+        writeCubeFaces(o.output, out, wo);
+    else if (o.to == LayoutKind::Paraboloid && isHalfPattern(o.output))
+        writeParaboloidHalves(o.output, out, wo);
+    else
+        writeImage(o.output, out, wo);
     rep.secondsWrite = seconds(t2);
     rep.outputs = outputs;
     return rep;

@@ -21,8 +21,10 @@ double darkOutsideFraction(const Image& img, int x0, int n) {
             const float* p = img.at(x0 + i, j);
             float m = 0;
             for (int c = 0; c < nc; ++c) m = std::max(m, std::abs(p[c]));
-            if (r2 < 0.9) inside += m, ++insideCount;
-            else if (r2 > 1.1 && std::isfinite(m)) outside.push_back(m);
+            if (r2 < 0.9)
+                inside += m, ++insideCount;
+            else if (r2 > 1.1 && std::isfinite(m))
+                outside.push_back(m);
         }
     if (outside.empty() || insideCount == 0) return 0;
     const double mean = inside / insideCount;
@@ -32,7 +34,9 @@ double darkOutsideFraction(const Image& img, int x0, int n) {
     return double(dark) / outside.size();
 }
 
-std::string sizeText(const Image& img) { return std::to_string(img.width) + "x" + std::to_string(img.height); }
+std::string sizeText(const Image& img) {
+    return std::to_string(img.width) + "x" + std::to_string(img.height);
+}
 
 }  // namespace
 
@@ -54,19 +58,26 @@ Detection detectLayout(const Image& img, const std::string& path, const LayoutHi
         kind = parseLayoutName(meta("envmap:layout"));
         if (kind) reason = "envmap:layout metadata";
     }
-    if (!conv && !meta("envmap:convention").empty()) conv = parseConvention(meta("envmap:convention"));
-    if (!arr && !meta("envmap:arrangement").empty()) arr = parseArrangement(meta("envmap:arrangement"));
+    if (!conv && !meta("envmap:convention").empty())
+        conv = parseConvention(meta("envmap:convention"));
+    if (!arr && !meta("envmap:arrangement").empty())
+        arr = parseArrangement(meta("envmap:arrangement"));
     const std::string tf = meta("textureformat");
-    if (!kind && tf == "LatLong Environment") kind = LayoutKind::LatLong, reason = "OpenEXR envmap attribute (latlong)";
-    if (!kind && tf == "CubeFace Environment") kind = LayoutKind::Cube, reason = "OpenEXR envmap attribute (cube)";
-    if ((tf == "LatLong Environment" || tf == "CubeFace Environment") && !conv) conv = Convention::OpenEXR;
-    if (tf == "CubeFace Environment" && !arr && (!kind || *kind == LayoutKind::Cube)) arr = CubeArrangement::OpenEXR;
+    if (!kind && tf == "LatLong Environment")
+        kind = LayoutKind::LatLong, reason = "OpenEXR envmap attribute (latlong)";
+    if (!kind && tf == "CubeFace Environment")
+        kind = LayoutKind::Cube, reason = "OpenEXR envmap attribute (cube)";
+    if ((tf == "LatLong Environment" || tf == "CubeFace Environment") && !conv)
+        conv = Convention::OpenEXR;
+    if (tf == "CubeFace Environment" && !arr && (!kind || *kind == LayoutKind::Cube))
+        arr = CubeArrangement::OpenEXR;
 
     const int w = img.width, h = img.height;
     if (!kind) {
         std::vector<LayoutKind> candidates;
         if (w == 2 * h) {
-            const bool discs = darkOutsideFraction(img, 0, h) > 0.9 && darkOutsideFraction(img, h, h) > 0.9;
+            const bool discs =
+                darkOutsideFraction(img, 0, h) > 0.9 && darkOutsideFraction(img, h, h) > 0.9;
             kind = discs ? LayoutKind::Paraboloid : LayoutKind::LatLong;
             reason = discs ? "2:1 aspect ratio, two discs" : "2:1 aspect ratio";
         } else if (w * 3 == h * 4 || w * 4 == h * 3 || w == 6 * h || h == 6 * w || w * 2 == h * 3) {
@@ -74,14 +85,19 @@ Detection detectLayout(const Image& img, const std::string& path, const LayoutHi
             reason = "cube aspect ratio";
         } else if (w == h) {
             if (darkOutsideFraction(img, 0, w) > 0.9)
-                throw Error(ErrorKind::Input, path + ": square image with a dark outside: could be angular or "
-                                                     "mirrorball; pass --from angular or --from mirrorball");
-            throw Error(ErrorKind::Input, path + ": square image without a disc: could be octahedral or "
-                                                 "octahedral-equal-area; pass --from");
+                throw Error(ErrorKind::Input,
+                            path +
+                                ": square image with a dark outside: could be angular or "
+                                "mirrorball; pass --from angular or --from mirrorball");
+            throw Error(ErrorKind::Input,
+                        path +
+                            ": square image without a disc: could be octahedral or "
+                            "octahedral-equal-area; pass --from");
         } else {
-            throw Error(ErrorKind::Input, path + ": " + sizeText(img) +
-                                              " fits no layout (lat-long 2:1, cube 4:3 3:4 6:1 1:6 3:2, "
-                                              "square angular/mirrorball/octahedral, paraboloid 2:1)");
+            throw Error(ErrorKind::Input,
+                        path + ": " + sizeText(img) +
+                            " fits no layout (lat-long 2:1, cube 4:3 3:4 6:1 1:6 3:2, "
+                            "square angular/mirrorball/octahedral, paraboloid 2:1)");
         }
     }
     s.kind = *kind;
@@ -89,36 +105,89 @@ Detection detectLayout(const Image& img, const std::string& path, const LayoutHi
     if (s.kind == LayoutKind::Cube) {
         if (arr) {
             s.arrangement = *arr;
-        } else if (w * 3 == h * 4) s.arrangement = CubeArrangement::HCross;
-        else if (w * 4 == h * 3) s.arrangement = CubeArrangement::VCross;
-        else if (w == 6 * h) s.arrangement = CubeArrangement::HStrip;
-        else if (h == 6 * w) s.arrangement = s.convention == Convention::OpenEXR ? CubeArrangement::OpenEXR : CubeArrangement::VStrip;
-        else if (w * 2 == h * 3) s.arrangement = CubeArrangement::Grid3x2;
+        } else if (w * 3 == h * 4)
+            s.arrangement = CubeArrangement::HCross;
+        else if (w * 4 == h * 3)
+            s.arrangement = CubeArrangement::VCross;
+        else if (w == 6 * h)
+            s.arrangement = CubeArrangement::HStrip;
+        else if (h == 6 * w)
+            s.arrangement = s.convention == Convention::OpenEXR ? CubeArrangement::OpenEXR
+                                                                : CubeArrangement::VStrip;
+        else if (w * 2 == h * 3)
+            s.arrangement = CubeArrangement::Grid3x2;
         else
-            throw Error(ErrorKind::Input, path + ": " + sizeText(img) + " is no cube arrangement (4:3, 3:4, 6:1, 1:6, 3:2)");
+            throw Error(ErrorKind::Input, path + ": " + sizeText(img) +
+                                              " is no cube arrangement (4:3, 3:4, 6:1, 1:6, 3:2)");
     }
     try {
         makeLayout(s);
     } catch (const Error& e) {
-        throw Error(ErrorKind::Input, path + ": " + sizeText(img) + " does not fit " + layoutName(s.kind) + ": " + e.what());
+        throw Error(ErrorKind::Input, path + ": " + sizeText(img) + " does not fit " +
+                                          layoutName(s.kind) + ": " + e.what());
     }
     det.reason = reason;
     return det;
 }
 
+void checkLayoutShape(int w, int h, const std::string& path, const LayoutHints& hints) {
+    const std::string size = std::to_string(w) + "x" + std::to_string(h);
+    if (hints.kind) {
+        LayoutSpec s;
+        s.kind = *hints.kind, s.width = w, s.height = h;
+        s.convention = hints.convention.value_or(Convention::GL);
+        if (s.kind == LayoutKind::Cube) {
+            if (hints.arrangement)
+                s.arrangement = *hints.arrangement;
+            else if (w * 3 == h * 4)
+                s.arrangement = CubeArrangement::HCross;
+            else if (w * 4 == h * 3)
+                s.arrangement = CubeArrangement::VCross;
+            else if (w == 6 * h)
+                s.arrangement = CubeArrangement::HStrip;
+            else if (h == 6 * w)
+                s.arrangement = CubeArrangement::VStrip;
+            else if (w * 2 == h * 3)
+                s.arrangement = CubeArrangement::Grid3x2;
+            else
+                throw Error(
+                    ErrorKind::Input,
+                    path + ": " + size + " is no cube arrangement (4:3, 3:4, 6:1, 1:6, 3:2)");
+        }
+        try {
+            makeLayout(s);
+        } catch (const Error& e) {
+            throw Error(ErrorKind::Input, path + ": " + size + " does not fit " +
+                                              layoutName(s.kind) + ": " + e.what());
+        }
+        return;
+    }
+    const bool known = w == 2 * h || w * 3 == h * 4 || w * 4 == h * 3 || w == 6 * h || h == 6 * w ||
+                       w * 2 == h * 3 || w == h;
+    if (!known)
+        throw Error(ErrorKind::Input,
+                    path + ": " + size +
+                        " fits no layout (lat-long 2:1, cube 4:3 3:4 6:1 1:6 3:2, "
+                        "square angular/mirrorball/octahedral, paraboloid 2:1)");
+}
+
 void tagLayout(Image& img, const LayoutSpec& spec) {
     img.metadata["envmap:layout"] = layoutName(spec.kind);
     img.metadata["envmap:convention"] = conventionName(spec.convention);
-    if (spec.kind == LayoutKind::Cube) img.metadata["envmap:arrangement"] = arrangementName(spec.arrangement);
-    else img.metadata.erase("envmap:arrangement");
+    if (spec.kind == LayoutKind::Cube)
+        img.metadata["envmap:arrangement"] = arrangementName(spec.arrangement);
+    else
+        img.metadata.erase("envmap:arrangement");
     // OpenEXR's envmap attribute promises OpenEXR's own conventions to every reader, so it
     // is written only where they hold.
     img.metadata.erase("textureformat");
     img.metadata.erase("oiio:sampleborder");
     if (spec.kind == LayoutKind::LatLong && spec.convention == Convention::OpenEXR)
-        img.metadata["textureformat"] = "LatLong Environment", img.metadata["oiio:sampleborder"] = "1";
+        img.metadata["textureformat"] = "LatLong Environment",
+        img.metadata["oiio:sampleborder"] = "1";
     if (spec.kind == LayoutKind::Cube && spec.arrangement == CubeArrangement::OpenEXR)
-        img.metadata["textureformat"] = "CubeFace Environment", img.metadata["oiio:sampleborder"] = "1";
+        img.metadata["textureformat"] = "CubeFace Environment",
+        img.metadata["oiio:sampleborder"] = "1";
 }
 
 }  // namespace envmap

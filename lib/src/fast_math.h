@@ -9,8 +9,14 @@ namespace envmap::detail {
 // arctan on [0, 1]: Abramowitz & Stegun 4.4.49, |error| <= 2e-8 rad.
 inline double atanUnit(double x) {
     const double x2 = x * x;
-    return x * (1.0 + x2 * (-0.3333314528 + x2 * (0.1999355085 + x2 * (-0.1420889944 + x2 * (0.1065626393 +
-                x2 * (-0.0752896400 + x2 * (0.0429096138 + x2 * (-0.0161657367 + x2 * 0.0028662257))))))));
+    return x * (1.0 +
+                x2 * (-0.3333314528 +
+                      x2 * (0.1999355085 +
+                            x2 * (-0.1420889944 +
+                                  x2 * (0.1065626393 +
+                                        x2 * (-0.0752896400 +
+                                              x2 * (0.0429096138 +
+                                                    x2 * (-0.0161657367 + x2 * 0.0028662257))))))));
 }
 
 // atan2(y, x) to within 2e-8 rad, by octant reduction onto atanUnit.

@@ -6,10 +6,14 @@ namespace envmap {
 
 const char* filterName(Filter f) {
     switch (f) {
-        case Filter::Area: return "area";
-        case Filter::Gaussian: return "gaussian";
-        case Filter::Bilinear: return "bilinear";
-        case Filter::Nearest: return "nearest";
+        case Filter::Area:
+            return "area";
+        case Filter::Gaussian:
+            return "gaussian";
+        case Filter::Bilinear:
+            return "bilinear";
+        case Filter::Nearest:
+            return "nearest";
     }
     return "?";
 }

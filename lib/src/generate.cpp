@@ -6,7 +6,9 @@
 
 namespace envmap {
 
-double DiscLight::solidAngle() const { return 2 * kPi * (1 - std::cos(radius)); }
+double DiscLight::solidAngle() const {
+    return 2 * kPi * (1 - std::cos(radius));
+}
 
 namespace {
 
@@ -78,7 +80,8 @@ Image rasterize(const Environment& env, const Layout& layout, int s, int threads
             const double om = omegaRows[static_cast<size_t>(j) * img.width + i];
             if (!(om > 0)) continue;
             float* o = img.at(i, j);
-            for (int c = 0; c < nc && c < 3; ++c) o[c] += static_cast<float>(L.radiance[c] * share / om);
+            for (int c = 0; c < nc && c < 3; ++c)
+                o[c] += static_cast<float>(L.radiance[c] * share / om);
         }
     }
     return img;
@@ -107,7 +110,10 @@ Environment proceduralSky(const SkyParams& p) {
     Environment env;
     env.channels = 3;
     const Vec3 sun = normalize(p.sunDirection);
-    DiscLight disc{sun, p.sunRadiusDeg * kPi / 180.0, {float(p.sunRadiance), float(p.sunRadiance * 0.93), float(p.sunRadiance * 0.82)}};
+    DiscLight disc{
+        sun,
+        p.sunRadiusDeg * kPi / 180.0,
+        {float(p.sunRadiance), float(p.sunRadiance * 0.93), float(p.sunRadiance * 0.82)}};
     // Ground radiance: Lambertian albedo times the irradiance of a horizontal plane from
     // the sun (L * Omega * cos) and the sky (about pi times its mean radiance), over pi.
     const double skyMean = 0.5 * (p.skyZenith + p.skyHorizon);
@@ -133,10 +139,14 @@ Environment proceduralSky(const SkyParams& p) {
         if (grid) {
             // 15-degree lines of longitude and latitude, and coloured caps on the axes
             // (+X red, +Y green, +Z blue; the negative axes dimmer) to make flips obvious.
-            const double lon = std::atan2(d.x, d.z) * 180 / kPi, lat = std::asin(std::clamp(d.y, -1.0, 1.0)) * 180 / kPi;
-            auto nearLine = [](double a) { return std::abs(a / 15.0 - std::round(a / 15.0)) < 0.04; };
+            const double lon = std::atan2(d.x, d.z) * 180 / kPi,
+                         lat = std::asin(std::clamp(d.y, -1.0, 1.0)) * 180 / kPi;
+            auto nearLine = [](double a) {
+                return std::abs(a / 15.0 - std::round(a / 15.0)) < 0.04;
+            };
             if (nearLine(lon) || nearLine(lat)) r *= 0.3, g *= 0.3, b *= 0.3;
-            const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+            const Vec3 axes[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                  {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
             for (int k = 0; k < 6; ++k)
                 if (dot(d, axes[k]) > std::cos(8 * kPi / 180)) {
                     const double s = (k % 2 == 0) ? 4.0 : 1.5;
@@ -156,7 +166,8 @@ Environment proceduralSky(const SkyParams& p) {
 namespace envmap {
 
 std::vector<double> generateFile(const GenerateOptions& o) {
-    LayoutSpec s = LayoutSpec::withSize(o.layout.kind, o.size, o.layout.convention, o.layout.arrangement);
+    LayoutSpec s =
+        LayoutSpec::withSize(o.layout.kind, o.size, o.layout.convention, o.layout.arrangement);
     auto L = makeLayout(s);
     const Environment env = proceduralSky(o.sky);
     Image img = rasterize(env, *L, o.supersample);

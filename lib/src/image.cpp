@@ -20,7 +20,9 @@ void* allocatePixels(size_t bytes) {
     return p;
 }
 
-void freePixels(void* p) noexcept { std::free(p); }
+void freePixels(void* p) noexcept {
+    std::free(p);
+}
 
 std::vector<std::string> defaultChannelNames(int c) {
     static const char* rgba[] = {"R", "G", "B", "A"};
@@ -43,7 +45,9 @@ Image Image::uninitialized(int w, int h, int c, std::vector<std::string> names) 
     Image img(1, 1, c, std::move(names));
     img.width = w;
     img.height = h;
-    if (w <= 0 || h <= 0) throw Error(ErrorKind::Usage, "image size " + std::to_string(w) + "x" + std::to_string(h) + " is empty");
+    if (w <= 0 || h <= 0)
+        throw Error(ErrorKind::Usage,
+                    "image size " + std::to_string(w) + "x" + std::to_string(h) + " is empty");
     img.pixels = PixelBuffer();
     img.pixels.resize(static_cast<size_t>(w) * h * c);
     return img;
@@ -51,7 +55,8 @@ Image Image::uninitialized(int w, int h, int c, std::vector<std::string> names) 
 
 int Image::alphaChannel() const {
     for (int k = 0; k < channels && k < static_cast<int>(channelNames.size()); ++k)
-        if (channelNames[k] == "A" || channelNames[k] == "alpha" || channelNames[k] == "a") return k;
+        if (channelNames[k] == "A" || channelNames[k] == "alpha" || channelNames[k] == "a")
+            return k;
     return -1;
 }
 

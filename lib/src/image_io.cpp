@@ -18,17 +18,23 @@ namespace envmap {
 
 const char* pixelTypeName(PixelType t) {
     switch (t) {
-        case PixelType::Auto: return "auto";
-        case PixelType::Half: return "half";
-        case PixelType::Float: return "float";
-        case PixelType::UInt8: return "uint8";
-        case PixelType::UInt16: return "uint16";
+        case PixelType::Auto:
+            return "auto";
+        case PixelType::Half:
+            return "half";
+        case PixelType::Float:
+            return "float";
+        case PixelType::UInt8:
+            return "uint8";
+        case PixelType::UInt16:
+            return "uint16";
     }
     return "?";
 }
 
 std::optional<PixelType> parsePixelType(const std::string& n) {
-    for (PixelType t : {PixelType::Auto, PixelType::Half, PixelType::Float, PixelType::UInt8, PixelType::UInt16})
+    for (PixelType t :
+         {PixelType::Auto, PixelType::Half, PixelType::Float, PixelType::UInt8, PixelType::UInt16})
         if (n == pixelTypeName(t)) return t;
     return std::nullopt;
 }
@@ -43,9 +49,9 @@ namespace {
 
 // Attributes worth carrying from an input file to its conversions.
 bool carried(const std::string& name) {
-    static const std::set<std::string> keep = {"Artist", "Copyright", "ImageDescription",
-                                               "DocumentName", "Software", "DateTime",
-                                               "oiio:ColorSpace", "owner", "comments"};
+    static const std::set<std::string> keep = {"Artist",          "Copyright", "ImageDescription",
+                                               "DocumentName",    "Software",  "DateTime",
+                                               "oiio:ColorSpace", "owner",     "comments"};
     return keep.count(name) || name.rfind("envmap:", 0) == 0 || name == "textureformat" ||
            name == "oiio:sampleborder";
 }
@@ -59,10 +65,14 @@ PixelType fromTypeDesc(OIIO::TypeDesc t) {
 
 OIIO::TypeDesc toTypeDesc(PixelType t) {
     switch (t) {
-        case PixelType::Half: return OIIO::TypeDesc::HALF;
-        case PixelType::UInt8: return OIIO::TypeDesc::UINT8;
-        case PixelType::UInt16: return OIIO::TypeDesc::UINT16;
-        default: return OIIO::TypeDesc::FLOAT;
+        case PixelType::Half:
+            return OIIO::TypeDesc::HALF;
+        case PixelType::UInt8:
+            return OIIO::TypeDesc::UINT8;
+        case PixelType::UInt16:
+            return OIIO::TypeDesc::UINT16;
+        default:
+            return OIIO::TypeDesc::FLOAT;
     }
 }
 
@@ -84,7 +94,8 @@ std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
     if (!fs::exists(path, ec)) throw Error(ErrorKind::Input, path + ": no such file");
     if (fs::is_directory(path, ec)) throw Error(ErrorKind::Input, path + ": is a directory");
     auto in = OIIO::ImageInput::open(path);
-    if (!in) throw Error(ErrorKind::Input, path + ": cannot read image: " + oneLine(OIIO::geterror()));
+    if (!in)
+        throw Error(ErrorKind::Input, path + ": cannot read image: " + oneLine(OIIO::geterror()));
     return in;
 }
 
@@ -129,8 +140,8 @@ extern "C" void envmapSignalHandler(int sig) {
 std::string tempPathFor(const std::string& path) {
     static std::atomic<int> counter{0};
     const fs::path p(path);
-    const std::string name = "." + p.stem().string() + ".envmap-tmp-" + std::to_string(::getpid()) + "-" +
-                             std::to_string(counter++) + p.extension().string();
+    const std::string name = "." + p.stem().string() + ".envmap-tmp-" + std::to_string(::getpid()) +
+                             "-" + std::to_string(counter++) + p.extension().string();
     return (p.parent_path() / name).string();
 }
 
@@ -151,7 +162,8 @@ void writePfm(const std::string& tmp, const std::string& path, const Image& img,
         const uint16_t one = 1;
         return *reinterpret_cast<const uint8_t*>(&one) == 1;
     }();
-    std::fprintf(f, "%s\n%d %d\n%s\n", nc == 3 ? "PF" : "Pf", img.width, img.height, little ? "-1.0" : "1.0");
+    std::fprintf(f, "%s\n%d %d\n%s\n", nc == 3 ? "PF" : "Pf", img.width, img.height,
+                 little ? "-1.0" : "1.0");
     std::vector<float> row(static_cast<size_t>(img.width) * nc);
     for (int j = img.height - 1; j >= 0; --j) {
         for (int i = 0; i < img.width; ++i)
@@ -166,7 +178,8 @@ void writePfm(const std::string& tmp, const std::string& path, const Image& img,
 }
 
 // Writes one file to a temporary name; returns that name (not yet renamed).
-std::string writeTemp(const std::string& path, const Image& img, const WriteOptions& opt, int* slot) {
+std::string writeTemp(const std::string& path, const Image& img, const WriteOptions& opt,
+                      int* slot) {
     const std::string ext = lowerExt(path);
     const fs::path dir = fs::path(path).parent_path();
     std::error_code ec;
@@ -189,7 +202,9 @@ std::string writeTemp(const std::string& path, const Image& img, const WriteOpti
         return tmp;
     }
     auto out = OIIO::ImageOutput::create(path);
-    if (!out) throw Error(ErrorKind::Output, path + ": no writer for this file type: " + oneLine(OIIO::geterror()));
+    if (!out)
+        throw Error(ErrorKind::Output,
+                    path + ": no writer for this file type: " + oneLine(OIIO::geterror()));
     OIIO::ImageSpec spec(img.width, img.height, nc, toTypeDesc(type));
     spec.channelnames.assign(img.channelNames.begin(), img.channelNames.begin() + nc);
     spec.alpha_channel = -1;
@@ -197,8 +212,10 @@ std::string writeTemp(const std::string& path, const Image& img, const WriteOpti
         if (spec.channelnames[c] == "A") spec.alpha_channel = c;
     for (const auto& [k, v] : img.metadata) {
         if (!carried(k)) continue;
-        if (k == "oiio:sampleborder") spec.attribute(k, std::atoi(v.c_str()));
-        else spec.attribute(k, v);
+        if (k == "oiio:sampleborder")
+            spec.attribute(k, std::atoi(v.c_str()));
+        else
+            spec.attribute(k, v);
     }
     if (!opt.compression.empty()) spec.attribute("compression", opt.compression);
     *slot = registerTemp(tmp);
@@ -214,7 +231,8 @@ std::string writeTemp(const std::string& path, const Image& img, const WriteOpti
     if (nc == img.channels) {
         ok = out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data());
     } else {
-        ok = out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data(), img.channels * sizeof(float));
+        ok = out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data(),
+                              img.channels * sizeof(float));
     }
     if (!ok) fail("write failed: " + out->geterror());
     if (!out->close()) fail("write failed: " + out->geterror());
@@ -227,7 +245,8 @@ void commit(const std::string& tmp, const std::string& path, int slot) {
     if (ec) {
         fs::remove(tmp, ec);
         unregisterTemp(slot);
-        throw Error(ErrorKind::Output, path + ": cannot rename the finished file into place: " + ec.message());
+        throw Error(ErrorKind::Output,
+                    path + ": cannot rename the finished file into place: " + ec.message());
     }
     unregisterTemp(slot);
 }
@@ -255,17 +274,19 @@ Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info)
     const size_t budget = opt.maxBytes ? opt.maxBytes : defaultMemoryBudget();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
         throw Error(ErrorKind::Input, path + ": empty image (" + std::to_string(spec.width) + "x" +
-                                          std::to_string(spec.height) + ", " + std::to_string(spec.nchannels) +
-                                          " channels)");
+                                          std::to_string(spec.height) + ", " +
+                                          std::to_string(spec.nchannels) + " channels)");
     if (spec.nchannels > 64)
-        throw Error(ErrorKind::Input, path + ": " + std::to_string(spec.nchannels) + " channels (at most 64 supported)");
+        throw Error(ErrorKind::Input, path + ": " + std::to_string(spec.nchannels) +
+                                          " channels (at most 64 supported)");
     const double bytes = double(spec.width) * spec.height * spec.nchannels * sizeof(float);
     if (bytes > double(budget))
-        throw Error(ErrorKind::Input, path + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
-                                          std::to_string(spec.nchannels) + " needs " +
-                                          std::to_string(static_cast<long long>(bytes / (1 << 20))) +
-                                          " MiB as float, over the memory budget of " +
-                                          std::to_string(budget >> 20) + " MiB (--max-memory)");
+        throw Error(ErrorKind::Input,
+                    path + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                        "x" + std::to_string(spec.nchannels) + " needs " +
+                        std::to_string(static_cast<long long>(bytes / (1 << 20))) +
+                        " MiB as float, over the memory budget of " + std::to_string(budget >> 20) +
+                        " MiB (--max-memory)");
     Image img(spec.width, spec.height, spec.nchannels);
     for (int c = 0; c < spec.nchannels && c < static_cast<int>(spec.channelnames.size()); ++c)
         if (!spec.channelnames[c].empty()) img.channelNames[c] = spec.channelnames[c];
@@ -301,15 +322,20 @@ void writeImage(const std::string& path, const Image& img, const WriteOptions& o
     commit(tmp, path, slot);
 }
 
-bool isFacePattern(const std::string& p) { return p.find("{face}") != std::string::npos; }
-bool isHalfPattern(const std::string& p) { return p.find("{half}") != std::string::npos; }
+bool isFacePattern(const std::string& p) {
+    return p.find("{face}") != std::string::npos;
+}
+bool isHalfPattern(const std::string& p) {
+    return p.find("{half}") != std::string::npos;
+}
 
 const char* faceFileName(int f) {
     static const char* names[6] = {"px", "nx", "py", "ny", "pz", "nz"};
     return f >= 0 && f < 6 ? names[f] : "?";
 }
 
-std::string expandPattern(const std::string& pattern, const std::string& token, const std::string& value) {
+std::string expandPattern(const std::string& pattern, const std::string& token,
+                          const std::string& value) {
     std::string out = pattern;
     const std::string t = "{" + token + "}";
     for (size_t pos; (pos = out.find(t)) != std::string::npos;) out.replace(pos, t.size(), value);
@@ -318,9 +344,10 @@ std::string expandPattern(const std::string& pattern, const std::string& token, 
 
 namespace {
 std::string findFaceFile(const std::string& pattern, int f) {
-    static const char* alts[6][6] = {{"px", "posx", "+x", "PX", "POSX", "+X"}, {"nx", "negx", "-x", "NX", "NEGX", "-X"},
-                                     {"py", "posy", "+y", "PY", "POSY", "+Y"}, {"ny", "negy", "-y", "NY", "NEGY", "-Y"},
-                                     {"pz", "posz", "+z", "PZ", "POSZ", "+Z"}, {"nz", "negz", "-z", "NZ", "NEGZ", "-Z"}};
+    static const char* alts[6][6] = {
+        {"px", "posx", "+x", "PX", "POSX", "+X"}, {"nx", "negx", "-x", "NX", "NEGX", "-X"},
+        {"py", "posy", "+y", "PY", "POSY", "+Y"}, {"ny", "negy", "-y", "NY", "NEGY", "-Y"},
+        {"pz", "posz", "+z", "PZ", "POSZ", "+Z"}, {"nz", "negz", "-z", "NZ", "NEGZ", "-Z"}};
     std::error_code ec;
     for (const char* a : alts[f]) {
         std::string p = expandPattern(pattern, "face", a);
@@ -331,7 +358,8 @@ std::string findFaceFile(const std::string& pattern, int f) {
 }
 
 // Reads several files of one size into side-by-side cells of one image.
-Image readSideBySide(const std::vector<std::string>& files, const ReadOptions& opt, FileInfo* info) {
+Image readSideBySide(const std::vector<std::string>& files, const ReadOptions& opt,
+                     FileInfo* info) {
     Image out;
     for (size_t k = 0; k < files.size(); ++k) {
         FileInfo fi;
@@ -340,13 +368,16 @@ Image readSideBySide(const std::vector<std::string>& files, const ReadOptions& o
             if (part.width != part.height)
                 throw Error(ErrorKind::Input, files[k] + ": " + std::to_string(part.width) + "x" +
                                                   std::to_string(part.height) + " is not square");
-            out = Image(part.width * static_cast<int>(files.size()), part.height, part.channels, part.channelNames);
+            out = Image(part.width * static_cast<int>(files.size()), part.height, part.channels,
+                        part.channelNames);
             out.metadata = part.metadata;
             if (info) *info = fi;
-        } else if (part.width != out.height || part.height != out.height || part.channels != out.channels) {
+        } else if (part.width != out.height || part.height != out.height ||
+                   part.channels != out.channels) {
             throw Error(ErrorKind::Input, files[k] + ": " + std::to_string(part.width) + "x" +
-                                              std::to_string(part.height) + "x" + std::to_string(part.channels) +
-                                              " does not match " + files[0]);
+                                              std::to_string(part.height) + "x" +
+                                              std::to_string(part.channels) + " does not match " +
+                                              files[0]);
         }
         for (int j = 0; j < part.height; ++j)
             std::copy(part.at(0, j), part.at(0, j) + size_t(part.width) * part.channels,
@@ -355,7 +386,8 @@ Image readSideBySide(const std::vector<std::string>& files, const ReadOptions& o
     return out;
 }
 
-void writeSideBySide(const std::vector<std::string>& files, const Image& img, const WriteOptions& opt) {
+void writeSideBySide(const std::vector<std::string>& files, const Image& img,
+                     const WriteOptions& opt) {
     const int n = img.width / static_cast<int>(files.size());
     std::vector<std::pair<std::string, int>> temps;
     try {
@@ -363,7 +395,8 @@ void writeSideBySide(const std::vector<std::string>& files, const Image& img, co
             Image part(n, img.height, img.channels, img.channelNames);
             part.metadata = img.metadata;
             for (int j = 0; j < img.height; ++j)
-                std::copy(img.at(static_cast<int>(k) * n, j), img.at(static_cast<int>(k) * n, j) + size_t(n) * img.channels,
+                std::copy(img.at(static_cast<int>(k) * n, j),
+                          img.at(static_cast<int>(k) * n, j) + size_t(n) * img.channels,
                           part.at(0, j));
             int slot = -1;
             std::string tmp = writeTemp(files[k], part, opt, &slot);
@@ -390,11 +423,15 @@ void writeCubeFaces(const std::string& pattern, const Image& hstrip, const Write
 }
 
 Image readParaboloidHalves(const std::string& pattern, const ReadOptions& opt, FileInfo* info) {
-    return readSideBySide({expandPattern(pattern, "half", "front"), expandPattern(pattern, "half", "back")}, opt, info);
+    return readSideBySide(
+        {expandPattern(pattern, "half", "front"), expandPattern(pattern, "half", "back")}, opt,
+        info);
 }
 
 void writeParaboloidHalves(const std::string& pattern, const Image& img, const WriteOptions& opt) {
-    writeSideBySide({expandPattern(pattern, "half", "front"), expandPattern(pattern, "half", "back")}, img, opt);
+    writeSideBySide(
+        {expandPattern(pattern, "half", "front"), expandPattern(pattern, "half", "back")}, img,
+        opt);
 }
 
 void installSignalCleanup() {

@@ -25,8 +25,14 @@ FileReport describeFile(const std::string& path, const LayoutHints& hints, size_
         size_t n = 0;
         for (size_t k = c; k < img.pixels.size(); k += img.channels) {
             const float v = img.pixels[k];
-            if (std::isnan(v)) { ++s.nan; continue; }
-            if (std::isinf(v)) { ++s.inf; continue; }
+            if (std::isnan(v)) {
+                ++s.nan;
+                continue;
+            }
+            if (std::isinf(v)) {
+                ++s.inf;
+                continue;
+            }
             s.min = std::min(s.min, double(v));
             s.max = std::max(s.max, double(v));
             sum += v;
@@ -49,14 +55,20 @@ std::string toJson(const FileReport& r) {
     j["height"] = r.file.height;
     j["layout"] = layoutName(r.layout.spec.kind);
     j["convention"] = conventionName(r.layout.spec.convention);
-    if (r.layout.spec.kind == LayoutKind::Cube) j["arrangement"] = arrangementName(r.layout.spec.arrangement);
+    if (r.layout.spec.kind == LayoutKind::Cube)
+        j["arrangement"] = arrangementName(r.layout.spec.arrangement);
     j["size"] = r.layout.spec.size();
     j["detected_by"] = r.layout.reason;
     j["channels"] = nlohmann::ordered_json::array();
     size_t nan = 0, inf = 0;
     for (const auto& c : r.channels) {
-        j["channels"].push_back({{"name", c.name}, {"min", c.min}, {"max", c.max}, {"mean", c.mean},
-                                 {"nan", c.nan}, {"inf", c.inf}, {"flux", c.flux}});
+        j["channels"].push_back({{"name", c.name},
+                                 {"min", c.min},
+                                 {"max", c.max},
+                                 {"mean", c.mean},
+                                 {"nan", c.nan},
+                                 {"inf", c.inf},
+                                 {"flux", c.flux}});
         nan += c.nan, inf += c.inf;
     }
     j["nan"] = nan;
@@ -69,12 +81,13 @@ std::string toText(const FileReport& r) {
     std::ostringstream os;
     os << r.path << "\n";
     os << "  layout    " << r.layout.spec.describe() << "  [" << r.layout.reason << "]\n";
-    os << "  image     " << r.file.width << "x" << r.file.height << ", " << r.channels.size() << " channels, "
-       << pixelTypeName(r.file.type) << " " << r.file.format << "\n";
+    os << "  image     " << r.file.width << "x" << r.file.height << ", " << r.channels.size()
+       << " channels, " << pixelTypeName(r.file.type) << " " << r.file.format << "\n";
     size_t nan = 0, inf = 0;
     for (const auto& c : r.channels) {
-        os << "  " << c.name << std::string(c.name.size() < 9 ? 9 - c.name.size() : 1, ' ') << "min "
-           << c.min << "  max " << c.max << "  mean " << c.mean << "  flux " << c.flux << " (sr-weighted)\n";
+        os << "  " << c.name << std::string(c.name.size() < 9 ? 9 - c.name.size() : 1, ' ')
+           << "min " << c.min << "  max " << c.max << "  mean " << c.mean << "  flux " << c.flux
+           << " (sr-weighted)\n";
         nan += c.nan, inf += c.inf;
     }
     os << "  non-finite " << nan << " NaN, " << inf << " Inf\n";

@@ -49,9 +49,12 @@ const std::vector<LayoutKind>& allLayoutKinds() {
 
 const char* conventionName(Convention c) {
     switch (c) {
-        case Convention::GL: return "gl";
-        case Convention::OpenEXR: return "openexr";
-        case Convention::ZUp: return "zup";
+        case Convention::GL:
+            return "gl";
+        case Convention::OpenEXR:
+            return "openexr";
+        case Convention::ZUp:
+            return "zup";
     }
     return "?";
 }
@@ -65,12 +68,18 @@ std::optional<Convention> parseConvention(const std::string& name) {
 
 const char* arrangementName(CubeArrangement a) {
     switch (a) {
-        case CubeArrangement::HCross: return "hcross";
-        case CubeArrangement::VCross: return "vcross";
-        case CubeArrangement::HStrip: return "hstrip";
-        case CubeArrangement::VStrip: return "vstrip";
-        case CubeArrangement::Grid3x2: return "3x2";
-        case CubeArrangement::OpenEXR: return "exr";
+        case CubeArrangement::HCross:
+            return "hcross";
+        case CubeArrangement::VCross:
+            return "vcross";
+        case CubeArrangement::HStrip:
+            return "hstrip";
+        case CubeArrangement::VStrip:
+            return "vstrip";
+        case CubeArrangement::Grid3x2:
+            return "3x2";
+        case CubeArrangement::OpenEXR:
+            return "exr";
     }
     return "?";
 }
@@ -99,12 +108,22 @@ namespace {
 void cubeCells(CubeArrangement a, int* cx, int* cy) {
     *cx = 1, *cy = 6;
     switch (a) {
-        case CubeArrangement::HCross: *cx = 4, *cy = 3; return;
-        case CubeArrangement::VCross: *cx = 3, *cy = 4; return;
-        case CubeArrangement::HStrip: *cx = 6, *cy = 1; return;
+        case CubeArrangement::HCross:
+            *cx = 4, *cy = 3;
+            return;
+        case CubeArrangement::VCross:
+            *cx = 3, *cy = 4;
+            return;
+        case CubeArrangement::HStrip:
+            *cx = 6, *cy = 1;
+            return;
         case CubeArrangement::VStrip:
-        case CubeArrangement::OpenEXR: *cx = 1, *cy = 6; return;
-        case CubeArrangement::Grid3x2: *cx = 3, *cy = 2; return;
+        case CubeArrangement::OpenEXR:
+            *cx = 1, *cy = 6;
+            return;
+        case CubeArrangement::Grid3x2:
+            *cx = 3, *cy = 2;
+            return;
     }
 }
 }  // namespace
@@ -115,15 +134,21 @@ LayoutSpec LayoutSpec::withSize(LayoutKind kind, int size, Convention c, CubeArr
     s.convention = c;
     s.arrangement = a;
     switch (kind) {
-        case LayoutKind::LatLong: s.width = 2 * size, s.height = size; break;
+        case LayoutKind::LatLong:
+            s.width = 2 * size, s.height = size;
+            break;
         case LayoutKind::Cube: {
             int cx, cy;
             cubeCells(a, &cx, &cy);
             s.width = cx * size, s.height = cy * size;
             break;
         }
-        case LayoutKind::Paraboloid: s.width = 2 * size, s.height = size; break;
-        default: s.width = s.height = size; break;
+        case LayoutKind::Paraboloid:
+            s.width = 2 * size, s.height = size;
+            break;
+        default:
+            s.width = s.height = size;
+            break;
     }
     return s;
 }
@@ -166,12 +191,26 @@ bool Layout::direction(Vec2 p, Vec3* d) const {
     return true;
 }
 
-Vec2 Layout::position(Vec3 d) const { return localPosition(identityFrame_ ? d : toLocal_ * d); }
+Vec2 Layout::position(Vec3 d) const {
+    return localPosition(identityFrame_ ? d : toLocal_ * d);
+}
 
 Jacobian Layout::jacobian(Vec2 p) const {
     Jacobian j = localJacobian(p);
     if (!identityFrame_) j = {toWorld_ * j.dx, toWorld_ * j.dy};
     return j;
+}
+
+bool Layout::directionAndJacobian(Vec2 p, Vec3* d, Jacobian* j) const {
+    if (!localDirectionAndJacobian(p, d, j)) return false;
+    if (!identityFrame_) *d = toWorld_ * *d, *j = {toWorld_ * j->dx, toWorld_ * j->dy};
+    return true;
+}
+
+double Layout::tap(Vec2 q, int c, Vec3* d) const {
+    const double w = localTap(q, c, d);
+    if (w > 0 && !identityFrame_) *d = toWorld_ * *d;
+    return w;
 }
 
 Jacobian Layout::jacobianAt(Vec3 d) const {
@@ -245,13 +284,20 @@ int Layout::maxPyramidLevels() const {
 
 std::unique_ptr<Layout> makeLayout(const LayoutSpec& spec) {
     switch (spec.kind) {
-        case LayoutKind::LatLong: return detail::makeLatLong(spec);
-        case LayoutKind::Cube: return detail::makeCube(spec);
-        case LayoutKind::Angular: return detail::makeAngular(spec);
-        case LayoutKind::MirrorBall: return detail::makeMirrorBall(spec);
-        case LayoutKind::Paraboloid: return detail::makeParaboloid(spec);
-        case LayoutKind::Octahedral: return detail::makeOctahedral(spec);
-        case LayoutKind::EqualAreaOctahedral: return detail::makeEqualAreaOctahedral(spec);
+        case LayoutKind::LatLong:
+            return detail::makeLatLong(spec);
+        case LayoutKind::Cube:
+            return detail::makeCube(spec);
+        case LayoutKind::Angular:
+            return detail::makeAngular(spec);
+        case LayoutKind::MirrorBall:
+            return detail::makeMirrorBall(spec);
+        case LayoutKind::Paraboloid:
+            return detail::makeParaboloid(spec);
+        case LayoutKind::Octahedral:
+            return detail::makeOctahedral(spec);
+        case LayoutKind::EqualAreaOctahedral:
+            return detail::makeEqualAreaOctahedral(spec);
     }
     throw Error(ErrorKind::Usage, "unknown layout");
 }

@@ -18,7 +18,8 @@ Pyramid::Pyramid(const Image& level0, const Layout& layout, int threads, int max
         const Layout& fine = this->layout(k - 1);
         const Image& src = image(k - 1);
         auto coarse = layout.resized(fine.width() / 2, fine.height() / 2);
-        Image dst = Image::uninitialized(coarse->width(), coarse->height(), nc, level0.channelNames);
+        Image dst =
+            Image::uninitialized(coarse->width(), coarse->height(), nc, level0.channelNames);
         std::vector<double> rowFlux(k == 1 ? static_cast<size_t>(dst.height) * nc : 0, 0.0);
         parallelFor(dst.height, threads, [&](int J) {
             std::vector<double> om0(fine.width()), om1(fine.width()), acc(nc);
@@ -47,7 +48,8 @@ Pyramid::Pyramid(const Image& level0, const Layout& layout, int threads, int max
                         wsum += w;
                     }
                 float* o = dst.at(I, J);
-                for (int c = 0; c < nc; ++c) o[c] = wsum > 0 ? static_cast<float>(acc[c] / wsum) : 0.0f;
+                for (int c = 0; c < nc; ++c)
+                    o[c] = wsum > 0 ? static_cast<float>(acc[c] / wsum) : 0.0f;
             }
         });
         if (k == 1) {
@@ -93,7 +95,8 @@ void Pyramid::bilinear(int k, Vec3 d, float* out) const {
         const float* t10 = t00 + nc;
         const float* t01 = img.at(i0, j0 + 1);
         const float* t11 = t01 + nc;
-        for (int c = 0; c < nc; ++c) out[c] = w[0] * t00[c] + w[1] * t10[c] + w[2] * t01[c] + w[3] * t11[c];
+        for (int c = 0; c < nc; ++c)
+            out[c] = w[0] * t00[c] + w[1] * t10[c] + w[2] * t01[c] + w[3] * t11[c];
         return;
     }
     const int chart = L.chart(p);

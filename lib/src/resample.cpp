@@ -59,11 +59,10 @@ void secantFootprint(const Layout& from, Vec3 d, const Jacobian& chords, double*
 ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
                         const ResampleOptions& opt) {
     if (src.width != from.width() || src.height != from.height())
-        throw Error(ErrorKind::Usage, "image is " + std::to_string(src.width) + "x" +
-                                          std::to_string(src.height) + " but its layout " +
-                                          from.spec().describe() + " expects " +
-                                          std::to_string(from.width()) + "x" +
-                                          std::to_string(from.height()));
+        throw Error(ErrorKind::Usage,
+                    "image is " + std::to_string(src.width) + "x" + std::to_string(src.height) +
+                        " but its layout " + from.spec().describe() + " expects " +
+                        std::to_string(from.width()) + "x" + std::to_string(from.height()));
     const int threads = resolveThreads(opt.threads);
     const int nc = src.channels;
     const bool filtered = opt.filter == Filter::Area || opt.filter == Filter::Gaussian;
@@ -73,7 +72,8 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
     std::vector<std::vector<FilterTap>> taps(static_cast<size_t>(cap) * cap);
     if (filtered)
         for (int m = 1; m <= cap; ++m)
-            for (int n = 1; n <= cap; ++n) taps[(m - 1) * cap + (n - 1)] = filterTaps(opt.filter, n, m);
+            for (int n = 1; n <= cap; ++n)
+                taps[(m - 1) * cap + (n - 1)] = filterTaps(opt.filter, n, m);
     const int maxLevel = filtered ? pyr.levels() - 1 : 0;
     const double maxLen = std::max(from.width(), from.height());
 
@@ -91,16 +91,18 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
             float* o = out.at(i, j);
             Vec2 c{i + 0.5, j + 0.5};
             Vec3 d;
+            Jacobian jo;
             int minTaps = 1;
             if (filtered && to.texelPartial(i, j)) minTaps = 4;
-            std::fill(o, o + nc, 0.0f);
             for (int k = 0; k < nc; ++k) o[k] = 0.0f;
-            if (!to.direction(c, &d)) {
+            if (!(filtered && !to.singularRim() ? to.directionAndJacobian(c, &d, &jo)
+                                                : to.direction(c, &d))) {
                 // A rim texel whose centre is outside the valid region still covers part
                 // of it (its solid angle is that part): integrate over the part inside.
                 if (!filtered || !(to.texelSolidAngle(i, j) > 0)) continue;  // stays 0
                 c = to.nearestValid(c);
                 if (!to.direction(c, &d)) continue;
+                jo = to.jacobian(c);
                 minTaps = 4;
             }
             if (opt.filter == Filter::Nearest) {
@@ -118,10 +120,12 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
             Jacobian chords;
             if (to.singularRim()) {
                 const int ch = to.chart(c);
-                chords = {to.extendedDirection({mid.x + 0.5, mid.y}, ch) - to.extendedDirection({mid.x - 0.5, mid.y}, ch),
-                          to.extendedDirection({mid.x, mid.y + 0.5}, ch) - to.extendedDirection({mid.x, mid.y - 0.5}, ch)};
+                chords = {to.extendedDirection({mid.x + 0.5, mid.y}, ch) -
+                              to.extendedDirection({mid.x - 0.5, mid.y}, ch),
+                          to.extendedDirection({mid.x, mid.y + 0.5}, ch) -
+                              to.extendedDirection({mid.x, mid.y - 0.5}, ch)};
             } else {
-                chords = to.jacobian(c);
+                chords = jo;
             }
             const Jacobian js = from.jacobianAt(d);
             footprint(js, chords, &a, &b);
@@ -137,13 +141,16 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
             const double outExtent = std::min(length(chords.dx), length(chords.dy));
             int dirLevel = maxLevel;
             if (srcExtent > 0 && outExtent > 0)
-                dirLevel = std::clamp(std::ilogb(std::min(outExtent / srcExtent, 1e30)), 0, maxLevel);
+                dirLevel =
+                    std::clamp(std::ilogb(std::min(outExtent / srcExtent, 1e30)), 0, maxLevel);
             level = std::min(level, dirLevel);
             while (lmax / std::ldexp(1.0, level) > cap && level < dirLevel) ++level;
             level = std::clamp(level, 0, maxLevel);
             const double scale = std::ldexp(1.0, level);
-            const int n = std::clamp(static_cast<int>(std::ceil(a / (kTapSpacing * scale) - kTapSlack)), minTaps, cap);
-            const int m = std::clamp(static_cast<int>(std::ceil(b / (kTapSpacing * scale) - kTapSlack)), minTaps, cap);
+            const int n = std::clamp(
+                static_cast<int>(std::ceil(a / (kTapSpacing * scale) - kTapSlack)), minTaps, cap);
+            const int m = std::clamp(
+                static_cast<int>(std::ceil(b / (kTapSpacing * scale) - kTapSlack)), minTaps, cap);
             if (n == 1 && m == 1 && opt.filter == Filter::Area) {
                 pyr.bilinear(level, d, o);
                 continue;
@@ -153,11 +160,10 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
             std::fill(acc.begin(), acc.end(), 0.0);
             double wsum = 0;
             for (const FilterTap& t : taps[(m - 1) * cap + (n - 1)]) {
-                const Vec2 q{centre.x + t.dx, centre.y + t.dy};
-                if (!to.inside(q)) continue;
-                const double w = t.weight * to.areaElement(q);
+                Vec3 td;
+                const double w = t.weight * to.tap({centre.x + t.dx, centre.y + t.dy}, chart, &td);
                 if (!(w > 0)) continue;
-                pyr.bilinear(level, to.extendedDirection(q, chart), sample.data());
+                pyr.bilinear(level, td, sample.data());
                 for (int k = 0; k < nc; ++k) acc[k] += w * sample[k];
                 wsum += w;
             }

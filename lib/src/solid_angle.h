@@ -35,12 +35,12 @@ Polygon2 clipHalfPlane(const Polygon2& poly, double a, double b, double c);
 // and i <-> j: computed once per canonical texel, on first use, for N up to kMaxCachedSide;
 // larger layouts compute on demand.
 class SymmetricTexelCache {
-public:
+  public:
     static constexpr int kMaxCachedSide = 4096;
     SymmetricTexelCache(int n, std::function<double(int, int)> compute);
     double get(int i, int j) const;
 
-private:
+  private:
     int n_, half_;
     std::function<double(int, int)> compute_;
     mutable std::once_flag once_;

@@ -28,12 +28,17 @@ struct CliRun {
     double seconds = 0;
 };
 
-std::string quote(const std::string& s) { return "'" + s + "'"; }
+std::string quote(const std::string& s) {
+    return "'" + s + "'";
+}
 
 CliRun run(const std::string& args) {
     static int n = 0;
-    const fs::path errFile = fs::temp_directory_path() / ("envmap-cli-err-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    const std::string cmd = std::string(ENVMAP_EXE) + " " + args + " 2>" + quote(errFile.string()) + " </dev/null";
+    const fs::path errFile =
+        fs::temp_directory_path() /
+        ("envmap-cli-err-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
+    const std::string cmd =
+        std::string(ENVMAP_EXE) + " " + args + " 2>" + quote(errFile.string()) + " </dev/null";
     CliRun r;
     auto t0 = std::chrono::steady_clock::now();
     FILE* p = popen(cmd.c_str(), "r");
@@ -56,7 +61,8 @@ struct WorkDir {
     fs::path path;
     WorkDir() {
         static int c = 0;
-        path = fs::temp_directory_path() / ("envmap-e2e-" + std::to_string(::getpid()) + "-" + std::to_string(c++));
+        path = fs::temp_directory_path() /
+               ("envmap-e2e-" + std::to_string(::getpid()) + "-" + std::to_string(c++));
         fs::create_directories(path);
     }
     ~WorkDir() {
@@ -72,10 +78,13 @@ struct WorkDir {
     }
 };
 
-std::string sample(const std::string& n) { return std::string(ENVMAP_SOURCE_DIR) + "/sample_maps/" + n; }
+std::string sample(const std::string& n) {
+    return std::string(ENVMAP_SOURCE_DIR) + "/sample_maps/" + n;
+}
 
 // Solid-angle-weighted relative RMSE of a against b (same layout), over RGB.
-double relRmse(const Image& a, const Image& b, const Layout& L, const std::vector<bool>* mask = nullptr) {
+double relRmse(const Image& a, const Image& b, const Layout& L,
+               const std::vector<bool>* mask = nullptr) {
     double num = 0, den = 0;
     std::vector<double> om(L.width());
     for (int j = 0; j < L.height(); ++j) {
@@ -96,7 +105,8 @@ double relRmse(const Image& a, const Image& b, const Layout& L, const std::vecto
 // Real maps hold suns and lamps thousands of times brighter than the rest, whose squared
 // errors would swamp any plain RMSE: compare pictures after the Reinhard curve x/(1+x),
 // solid-angle weighted (absolute, on a 0..1 scale), and check energy separately by flux.
-double toneRmse(const Image& a, const Image& b, const Layout& L, const std::vector<bool>* mask = nullptr) {
+double toneRmse(const Image& a, const Image& b, const Layout& L,
+                const std::vector<bool>* mask = nullptr) {
     double num = 0, den = 0;
     std::vector<double> om(L.width());
     for (int j = 0; j < L.height(); ++j) {
@@ -115,14 +125,16 @@ double toneRmse(const Image& a, const Image& b, const Layout& L, const std::vect
     return std::sqrt(num / den);
 }
 
-#define REQUIRE_SHARED()                                                           \
-    if (!envmap::test::haveShared()) GTEST_SKIP() << "../shared/maps is absent: skipping real-file test";
+#define REQUIRE_SHARED()             \
+    if (!envmap::test::haveShared()) \
+        GTEST_SKIP() << "../shared/maps is absent: skipping real-file test";
 
 }  // namespace
 
 TEST(Cli, QuickStartConvertsTheSampleProbeToACube) {
     WorkDir w;
-    CliRun r = run("to-cube " + sample("sky_probe.exr") + " " + w / "cube.exr --arrangement hcross -v");
+    CliRun r =
+        run("to-cube " + sample("sky_probe.exr") + " " + w / "cube.exr --arrangement hcross -v");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("angular (256x256)"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("cube (hcross, 81 px faces)"), std::string::npos) << r.out;
@@ -137,17 +149,18 @@ TEST(Cli, EverySubcommandWritesItsLayout) {
     struct Case {
         std::string cmd, file, layout;
         int width, height;
-    } cases[] = {{"to-latlong --width 128", "a.exr", "latlong", 128, 64},
-                 {"to-cube --size 32 --arrangement vcross", "b.exr", "cube", 96, 128},
-                 {"to-cube --size 32 --arrangement exr --convention openexr", "c.exr", "cube", 32, 192},
-                 {"to-angular --size 64", "d.exr", "angular", 64, 64},
-                 {"to-mirrorball --size 64", "e.exr", "mirrorball", 64, 64},
-                 {"to-paraboloid --size 32", "f.exr", "paraboloid", 64, 32},
-                 {"to-octahedral --size 48", "g.exr", "octahedral", 48, 48},
-                 {"to-octahedral --equal-area --size 48", "h.exr", "octahedral-equal-area", 48, 48}};
+    } cases[] = {
+        {"to-latlong --width 128", "a.exr", "latlong", 128, 64},
+        {"to-cube --size 32 --arrangement vcross", "b.exr", "cube", 96, 128},
+        {"to-cube --size 32 --arrangement exr --convention openexr", "c.exr", "cube", 32, 192},
+        {"to-angular --size 64", "d.exr", "angular", 64, 64},
+        {"to-mirrorball --size 64", "e.exr", "mirrorball", 64, 64},
+        {"to-paraboloid --size 32", "f.exr", "paraboloid", 64, 32},
+        {"to-octahedral --size 48", "g.exr", "octahedral", 48, 48},
+        {"to-octahedral --equal-area --size 48", "h.exr", "octahedral-equal-area", 48, 48}};
     for (const auto& c : cases) {
-        CliRun r = run(c.cmd.substr(0, c.cmd.find(' ')) + " " + sample("sky_latlong.exr") + " " + w / c.file +
-                    c.cmd.substr(c.cmd.find(' ')) + " --json");
+        CliRun r = run(c.cmd.substr(0, c.cmd.find(' ')) + " " + sample("sky_latlong.exr") + " " +
+                       w / c.file + c.cmd.substr(c.cmd.find(' ')) + " --json");
         ASSERT_EQ(r.code, 0) << c.cmd << ": " << r.err;
         FileInfo fi = readFileInfo(w / c.file);
         EXPECT_EQ(fi.width, c.width) << c.cmd;
@@ -156,8 +169,8 @@ TEST(Cli, EverySubcommandWritesItsLayout) {
         ASSERT_EQ(info.code, 0) << info.err;
         EXPECT_NE(info.out.find("\"layout\": \"" + c.layout + "\""), std::string::npos) << info.out;
         // Flux within 2%: the sample's sun is one texel wide, and sharp features are where a
-    // filtered resampling moves energy most (the smooth cases are held to 0.1% in
-    // test_resample).
+        // filtered resampling moves energy most (the smooth cases are held to 0.1% in
+        // test_resample).
         const auto pos = r.out.find("\"relative_flux_difference\": ");
         ASSERT_NE(pos, std::string::npos);
         EXPECT_LT(std::stod(r.out.substr(pos + 28)), 2e-2) << c.cmd;
@@ -166,9 +179,11 @@ TEST(Cli, EverySubcommandWritesItsLayout) {
 
 TEST(Cli, SixFaceFilesRoundTrip) {
     WorkDir w;
-    CliRun r = run("to-cube " + sample("sky_latlong.exr") + " " + quote(w / "sky_{face}.exr") + " --size 64 --arrangement faces");
+    CliRun r = run("to-cube " + sample("sky_latlong.exr") + " " + quote(w / "sky_{face}.exr") +
+                   " --size 64 --arrangement faces");
     ASSERT_EQ(r.code, 0) << r.err;
-    for (const char* f : {"px", "nx", "py", "ny", "pz", "nz"}) EXPECT_TRUE(fs::exists(w / (std::string("sky_") + f + ".exr")));
+    for (const char* f : {"px", "nx", "py", "ny", "pz", "nz"})
+        EXPECT_TRUE(fs::exists(w / (std::string("sky_") + f + ".exr")));
     r = run("to-latlong " + quote(w / "sky_{face}.exr") + " " + w / "back.exr --width 512");
     ASSERT_EQ(r.code, 0) << r.err;
     Image a = readImage(w / "back.exr"), b = readImage(sample("sky_latlong.exr"));
@@ -180,7 +195,8 @@ TEST(Cli, SixFaceFilesRoundTrip) {
 
 TEST(Cli, PngInputIsDecodedFromSrgbAndOutputEncoded) {
     WorkDir w;
-    ASSERT_EQ(run("to-latlong " + sample("sky_latlong.exr") + " " + w / "sky.png --exposure -2").code, 0);
+    ASSERT_EQ(
+        run("to-latlong " + sample("sky_latlong.exr") + " " + w / "sky.png --exposure -2").code, 0);
     CliRun r = run("to-latlong " + w / "sky.png " + w / "lin.exr --format float");
     ASSERT_EQ(r.code, 0) << r.err;
     Image lin = readImage(w / "lin.exr"), ref = readImage(sample("sky_latlong.exr"));
@@ -209,17 +225,22 @@ TEST(Cli, OpenEXRPairsConvertIntoEachOther) {
         const std::string cu = sharedPath(std::string("maps/openexr-images/") + p[1]);
         FileInfo llInfo = readFileInfo(ll), cuInfo = readFileInfo(cu);
         // lat-long -> OpenEXR cube of the pair's face size, compared with the pair's cube
-        CliRun r = run("to-cube " + ll + " " + w / "cube.exr --convention openexr --size " + std::to_string(cuInfo.width));
+        CliRun r = run("to-cube " + ll + " " + w / "cube.exr --convention openexr --size " +
+                       std::to_string(cuInfo.width));
         ASSERT_EQ(r.code, 0) << r.err;
-        auto cubeL = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, cuInfo.width, Convention::OpenEXR, CubeArrangement::OpenEXR));
+        auto cubeL = makeLayout(LayoutSpec::withSize(
+            LayoutKind::Cube, cuInfo.width, Convention::OpenEXR, CubeArrangement::OpenEXR));
         const double e1 = toneRmse(readImage(w / "cube.exr"), readImage(cu), *cubeL);
         // cube -> lat-long of the pair's size
-        r = run("to-latlong " + cu + " " + w / "ll.exr --convention openexr --width " + std::to_string(llInfo.width));
+        r = run("to-latlong " + cu + " " + w / "ll.exr --convention openexr --width " +
+                std::to_string(llInfo.width));
         ASSERT_EQ(r.code, 0) << r.err;
         LayoutSpec ls;
-        ls.kind = LayoutKind::LatLong, ls.width = llInfo.width, ls.height = llInfo.height, ls.convention = Convention::OpenEXR;
+        ls.kind = LayoutKind::LatLong, ls.width = llInfo.width, ls.height = llInfo.height,
+        ls.convention = Convention::OpenEXR;
         const double e2 = toneRmse(readImage(w / "ll.exr"), readImage(ll), *makeLayout(ls));
-        std::printf("[e2e] %-24s latlong->cube tone-mapped RMSE %.4f, cube->latlong %.4f\n", p[0], e1, e2);
+        std::printf("[e2e] %-24s latlong->cube tone-mapped RMSE %.4f, cube->latlong %.4f\n", p[0],
+                    e1, e2);
         // The pairs were rendered by their authors from finer originals, so a 256-face cube
         // magnified to a 1024 lat-long cannot hold the WavyLines' thin lines (measured 0.031).
         EXPECT_LT(e1, 0.03) << p[0];
@@ -229,19 +250,26 @@ TEST(Cli, OpenEXRPairsConvertIntoEachOther) {
 
 TEST(Cli, GraceProbeMatchesHdrShopCross) {
     REQUIRE_SHARED()
-    const std::string probe = sharedPath("maps/debevec/grace_probe.hdr"), cross = sharedPath("maps/debevec/grace_cross.hdr");
+    const std::string probe = sharedPath("maps/debevec/grace_probe.hdr"),
+                      cross = sharedPath("maps/debevec/grace_cross.hdr");
     WorkDir w;
-    CliRun r = run("to-cube " + probe + " " + w / "cross.hdr --from angular --arrangement vcross --size 256 --exposure 2");
+    CliRun r = run("to-cube " + probe + " " +
+                   w / "cross.hdr --from angular --arrangement vcross --size 256 --exposure 2");
     ASSERT_EQ(r.code, 0) << r.err;
     Image ours = readImage(w / "cross.hdr"), theirs = readImage(cross);
     ASSERT_EQ(ours.width, theirs.width);
     ASSERT_EQ(ours.height, theirs.height);
-    auto L = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 256, Convention::GL, CubeArrangement::VCross));
+    auto L = makeLayout(
+        LayoutSpec::withSize(LayoutKind::Cube, 256, Convention::GL, CubeArrangement::VCross));
     std::vector<bool> faces(size_t(L->width()) * L->height());
     for (int j = 0; j < L->height(); ++j)
-        for (int i = 0; i < L->width(); ++i) faces[size_t(j) * L->width() + i] = L->chart({i + 0.5, j + 0.5}) >= 0;
+        for (int i = 0; i < L->width(); ++i)
+            faces[size_t(j) * L->width() + i] = L->chart({i + 0.5, j + 0.5}) >= 0;
     const double e = relRmse(ours, theirs, *L, &faces), t = toneRmse(ours, theirs, *L, &faces);
-    std::printf("[e2e] grace_probe (angular) -> vcross vs HDR Shop grace_cross: rel. RMSE %.4f, tone-mapped %.4f\n", e, t);
+    std::printf(
+        "[e2e] grace_probe (angular) -> vcross vs HDR Shop grace_cross: rel. RMSE %.4f, "
+        "tone-mapped %.4f\n",
+        e, t);
     EXPECT_LT(e, 0.05);
     EXPECT_LT(t, 0.01);
 }
@@ -259,14 +287,18 @@ TEST(Cli, PolyHavenMapsRoundTripThroughACube) {
         Image a = readImage(w / "back.exr"), b = readImage(src);
         auto fa = computeFlux(a, *L), fb = computeFlux(b, *L);
         const double e = toneRmse(a, b, *L);
-        std::printf("[e2e] %-26s lat-long -> cube 326 -> lat-long: tone-mapped RMSE %.4f, flux ratio %.5f\n", n, e, fa[0] / fb[0]);
+        std::printf(
+            "[e2e] %-26s lat-long -> cube 326 -> lat-long: tone-mapped RMSE %.4f, flux ratio "
+            "%.5f\n",
+            n, e, fa[0] / fb[0]);
         EXPECT_LT(e, 0.04) << n;  // the warehouse's fine detail, measured 0.025
         EXPECT_NEAR(fa[0] / fb[0], 1.0, 5e-3) << n;
     }
 }
 
 namespace {
-void expectCleanFailure(const CliRun& r, const WorkDir& w, const std::string& what, size_t filesBefore) {
+void expectCleanFailure(const CliRun& r, const WorkDir& w, const std::string& what,
+                        size_t filesBefore) {
     EXPECT_FALSE(r.signalled) << what;
     EXPECT_TRUE(r.code == 1 || r.code == 2) << what << ": exit " << r.code;
     EXPECT_EQ(r.err.rfind("envmap: ", 0), 0u) << what << ": " << r.err;
@@ -297,14 +329,22 @@ TEST(Cli, BadInputGivesOneLineErrorsAndLeavesNothing) {
     expectCleanFailure(run("to-cube " + w / "trunc.exr " + w / "o.exr"), w, "truncated", n0);
     expectCleanFailure(run("to-cube " + w / "corrupt.exr " + w / "o.exr"), w, "corrupt", n0);
     expectCleanFailure(run("to-cube " + w / "text.exr " + w / "o.exr"), w, "not an image", n0);
-    expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --from polar-bear"), w, "unknown layout", n0);
-    expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --from cube"), w, "wrong aspect for --from", n0);
-    expectCleanFailure(run("to-cube " + good + " " + w / "no/such/dir/o.exr"), w, "unwritable output", n0);
-    expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --size -3"), w, "negative size", n0);
-    expectCleanFailure(run("to-cube " + good + " " + w / "odd.exr"), w, "existing output without --force", n0);
-    expectCleanFailure(run("to-latlong " + w / "odd.exr " + w / "odd.exr --force"), w, "output is the input", n0);
-    expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --max-memory 1K"), w, "memory budget", n0);
-    expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --filter sinc"), w, "unknown filter", n0);
+    expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --from polar-bear"), w,
+                       "unknown layout", n0);
+    expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --from cube"), w,
+                       "wrong aspect for --from", n0);
+    expectCleanFailure(run("to-cube " + good + " " + w / "no/such/dir/o.exr"), w,
+                       "unwritable output", n0);
+    expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --size -3"), w, "negative size",
+                       n0);
+    expectCleanFailure(run("to-cube " + good + " " + w / "odd.exr"), w,
+                       "existing output without --force", n0);
+    expectCleanFailure(run("to-latlong " + w / "odd.exr " + w / "odd.exr --force"), w,
+                       "output is the input", n0);
+    expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --max-memory 1K"), w,
+                       "memory budget", n0);
+    expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --filter sinc"), w,
+                       "unknown filter", n0);
     expectCleanFailure(run("to-cube"), w, "missing arguments", n0);
     // read-only folder
     fs::create_directories(w / "ro");
@@ -323,8 +363,9 @@ TEST(Cli, OpenEXRFuzzCasesFailCleanly) {
     for (const auto& e : fs::directory_iterator(dir)) {
         WorkDir w;
         const std::string f = e.path().string();
-        for (const std::string& cmd : {"info " + quote(f), "to-cube " + quote(f) + " " + w / "o.exr --size 8",
-                                       "to-latlong " + quote(f) + " " + w / "o.exr --width 16 --from latlong"}) {
+        for (const std::string& cmd :
+             {"info " + quote(f), "to-cube " + quote(f) + " " + w / "o.exr --size 8",
+              "to-latlong " + quote(f) + " " + w / "o.exr --width 16 --from latlong"}) {
             CliRun r = run(cmd);
             EXPECT_FALSE(r.signalled) << cmd;
             EXPECT_EQ(r.code, 1) << cmd << ": " << r.err;

@@ -11,7 +11,9 @@ using namespace envmap;
 
 namespace {
 // IEC 61966-2-1 sRGB decoding, written out independently of OpenColorIO.
-double srgbDecode(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
+double srgbDecode(double v) {
+    return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+}
 }  // namespace
 
 TEST(Colour, SrgbCurveMatchesTheStandard) {

@@ -90,7 +90,8 @@ TEST(Detect, RejectsShapesThatFitNothing) {
         detectLayout(filled(300, 100), "odd.exr");
         FAIL();
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("odd.exr: 300x100 fits no layout"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("odd.exr: 300x100 fits no layout"), std::string::npos)
+            << e.what();
     }
     LayoutHints h;
     h.kind = LayoutKind::Cube;

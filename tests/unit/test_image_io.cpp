@@ -15,8 +15,8 @@ namespace {
 struct TempDir {
     fs::path path;
     TempDir() {
-        path = fs::temp_directory_path() / ("envmap-io-" + std::to_string(::getpid()) + "-" +
-                                            std::to_string(counter()++));
+        path = fs::temp_directory_path() /
+               ("envmap-io-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++));
         fs::create_directories(path);
     }
     ~TempDir() { fs::remove_all(path); }
@@ -25,14 +25,17 @@ struct TempDir {
         static int c = 0;
         return c;
     }
-    size_t fileCount() const { return std::distance(fs::directory_iterator(path), fs::directory_iterator()); }
+    size_t fileCount() const {
+        return std::distance(fs::directory_iterator(path), fs::directory_iterator());
+    }
 };
 
 Image ramp(int w, int h, int c, float scale = 1.0f) {
     Image img(w, h, c);
     for (int j = 0; j < h; ++j)
         for (int i = 0; i < w; ++i)
-            for (int k = 0; k < c; ++k) img.at(i, j)[k] = scale * (0.001f + (i + 2 * j + 3 * k) / float(w + 2 * h + 3 * c));
+            for (int k = 0; k < c; ++k)
+                img.at(i, j)[k] = scale * (0.001f + (i + 2 * j + 3 * k) / float(w + 2 * h + 3 * c));
     return img;
 }
 
@@ -43,7 +46,8 @@ double maxRelDiff(const Image& a, const Image& b, int channels) {
     for (int j = 0; j < a.height; ++j)
         for (int i = 0; i < a.width; ++i) {
             double peak = 1e-6;
-            for (int c = 0; c < channels; ++c) peak = std::max(peak, double(std::abs(a.at(i, j)[c])));
+            for (int c = 0; c < channels; ++c)
+                peak = std::max(peak, double(std::abs(a.at(i, j)[c])));
             for (int c = 0; c < channels; ++c)
                 worst = std::max(worst, std::abs(double(a.at(i, j)[c]) - b.at(i, j)[c]) / peak);
         }
@@ -59,8 +63,11 @@ TEST(ImageIO, RoundTripsEveryFormatWithinItsPrecision) {
         const char* name;
         PixelType type;
         double tol;
-    } cases[] = {{"a.exr", PixelType::Float, 0}, {"b.exr", PixelType::Half, 1e-3}, {"c.hdr", PixelType::Auto, 1e-2},
-                 {"d.pfm", PixelType::Auto, 0},  {"e.tif", PixelType::Float, 0}};
+    } cases[] = {{"a.exr", PixelType::Float, 0},
+                 {"b.exr", PixelType::Half, 1e-3},
+                 {"c.hdr", PixelType::Auto, 1e-2},
+                 {"d.pfm", PixelType::Auto, 0},
+                 {"e.tif", PixelType::Float, 0}};
     for (const auto& cs : cases) {
         WriteOptions wo;
         wo.type = cs.type;
@@ -77,7 +84,8 @@ TEST(ImageIO, RoundTripsEveryFormatWithinItsPrecision) {
     FileInfo fi;
     Image png = readImage(dir / "f.png", {}, &fi);
     EXPECT_EQ(fi.type, PixelType::UInt8);
-    for (size_t k = 0; k < unit.pixels.size(); ++k) EXPECT_NEAR(png.pixels[k], unit.pixels[k], 0.5 / 255 + 1e-6);
+    for (size_t k = 0; k < unit.pixels.size(); ++k)
+        EXPECT_NEAR(png.pixels[k], unit.pixels[k], 0.5 / 255 + 1e-6);
 }
 
 TEST(ImageIO, ValuesBeyondHalfRangeSurviveAutoEXR) {
@@ -164,7 +172,8 @@ TEST(ImageIO, SixFacesAndTwoHalvesRoundTrip) {
     TempDir dir;
     const Image strip = ramp(6 * 16, 16, 3, 3.0f);
     writeCubeFaces(dir / "cube_{face}.exr", strip, {});
-    for (const char* f : {"px", "nx", "py", "ny", "pz", "nz"}) EXPECT_TRUE(fs::exists(dir / (std::string("cube_") + f + ".exr")));
+    for (const char* f : {"px", "nx", "py", "ny", "pz", "nz"})
+        EXPECT_TRUE(fs::exists(dir / (std::string("cube_") + f + ".exr")));
     Image back = readCubeFaces(dir / "cube_{face}.exr");
     EXPECT_EQ(maxRelDiff(strip, back, 3) < 1e-3, true);
     // alternative face names on input

@@ -14,7 +14,9 @@ using envmap::test::randomDirections;
 
 namespace {
 
-std::string name(const LayoutSpec& s) { return s.describe(); }
+std::string name(const LayoutSpec& s) {
+    return s.describe();
+}
 
 bool isCircular(LayoutKind k) {
     return k == LayoutKind::Angular || k == LayoutKind::MirrorBall || k == LayoutKind::Paraboloid;
@@ -42,7 +44,8 @@ TEST(Layouts, DirectionPositionDirectionRoundTrip) {
                 // Double precision throughout; the budget is 1e-5 rad in float.
                 EXPECT_LT(worst, 1e-9) << name(spec) << (oriented ? " oriented" : "");
                 if (n == 257 && !oriented)
-                    std::printf("[round-trip] %-48s max angular error %.2e rad\n", name(spec).c_str(), worst);
+                    std::printf("[round-trip] %-48s max angular error %.2e rad\n",
+                                name(spec).c_str(), worst);
             }
         }
     }
@@ -83,8 +86,10 @@ void expectKnown(const LayoutSpec& spec, const std::vector<Known>& known) {
     const double n = spec.size();
     for (const Known& k : known) {
         Vec2 p = L->position(normalize(k.dir));
-        EXPECT_NEAR(p.x / n, k.pos.x, 1e-9) << name(spec) << " dir " << k.dir.x << "," << k.dir.y << "," << k.dir.z;
-        EXPECT_NEAR(p.y / n, k.pos.y, 1e-9) << name(spec) << " dir " << k.dir.x << "," << k.dir.y << "," << k.dir.z;
+        EXPECT_NEAR(p.x / n, k.pos.x, 1e-9)
+            << name(spec) << " dir " << k.dir.x << "," << k.dir.y << "," << k.dir.z;
+        EXPECT_NEAR(p.y / n, k.pos.y, 1e-9)
+            << name(spec) << " dir " << k.dir.x << "," << k.dir.y << "," << k.dir.z;
     }
 }
 }  // namespace
@@ -92,63 +97,92 @@ void expectKnown(const LayoutSpec& spec, const std::vector<Known>& known) {
 TEST(Layouts, KnownDirectionsLandOnKnownPixels) {
     const int n = 64;
     // Lat-long (size = height, width = 2n): gl puts +Z in the centre, +X at u = 0.75.
-    expectKnown(LayoutSpec::withSize(LayoutKind::LatLong, n),
-                {{{0, 0, 1}, {1.0, 0.5}}, {{1, 0, 0}, {1.5, 0.5}}, {{-1, 0, 0}, {0.5, 0.5}},
-                 {{0, 0, -1}, {0.0, 0.5}}, {{0, 1, 0}, {1.0, 0.0}}, {{0, -1, 0}, {1.0, 1.0}},
-                 {{1, 1, 0}, {1.5, 0.25}}});
+    expectKnown(LayoutSpec::withSize(LayoutKind::LatLong, n), {{{0, 0, 1}, {1.0, 0.5}},
+                                                               {{1, 0, 0}, {1.5, 0.5}},
+                                                               {{-1, 0, 0}, {0.5, 0.5}},
+                                                               {{0, 0, -1}, {0.0, 0.5}},
+                                                               {{0, 1, 0}, {1.0, 0.0}},
+                                                               {{0, -1, 0}, {1.0, 1.0}},
+                                                               {{1, 1, 0}, {1.5, 0.25}}});
     // openexr: mirrored (+X at u = 0.25) and edge-sampled: u = (x - 0.5)/(w - 1).
     {
         const double w = 2 * n, h = n;
         auto ex = [&](double u) { return (u * (w - 1) + 0.5) / n; };
         auto ey = [&](double v) { return (v * (h - 1) + 0.5) / n; };
         expectKnown(LayoutSpec::withSize(LayoutKind::LatLong, n, Convention::OpenEXR),
-                    {{{0, 0, 1}, {ex(0.5), ey(0.5)}}, {{1, 0, 0}, {ex(0.25), ey(0.5)}},
-                     {{-1, 0, 0}, {ex(0.75), ey(0.5)}}, {{0, 1, 0}, {ex(0.5), ey(0.0)}},
+                    {{{0, 0, 1}, {ex(0.5), ey(0.5)}},
+                     {{1, 0, 0}, {ex(0.25), ey(0.5)}},
+                     {{-1, 0, 0}, {ex(0.75), ey(0.5)}},
+                     {{0, 1, 0}, {ex(0.5), ey(0.0)}},
                      {{0, -1, 0}, {ex(0.5), ey(1.0)}}});
     }
     // zup: u = atan2(y', x')/2pi with x' = X, y' = -Z, z' = Y.
     expectKnown(LayoutSpec::withSize(LayoutKind::LatLong, n, Convention::ZUp),
-                {{{1, 0, 0}, {0.0, 0.5}}, {{0, 0, -1}, {0.5, 0.5}}, {{-1, 0, 0}, {1.0, 0.5}},
-                 {{0, 0, 1}, {1.5, 0.5}}, {{1, 1, 0}, {0.0, 0.25}}});
+                {{{1, 0, 0}, {0.0, 0.5}},
+                 {{0, 0, -1}, {0.5, 0.5}},
+                 {{-1, 0, 0}, {1.0, 0.5}},
+                 {{0, 0, 1}, {1.5, 0.5}},
+                 {{1, 1, 0}, {0.0, 0.25}}});
     // Cube crosses: face centres at their cells; GL face table puts +Y up on the side faces.
     expectKnown(LayoutSpec::withSize(LayoutKind::Cube, n, Convention::GL, CubeArrangement::HCross),
-                {{{1, 0, 0}, {2.5, 1.5}}, {{-1, 0, 0}, {0.5, 1.5}}, {{0, 1, 0}, {1.5, 0.5}},
-                 {{0, -1, 0}, {1.5, 2.5}}, {{0, 0, 1}, {1.5, 1.5}}, {{0, 0, -1}, {3.5, 1.5}},
-                 {{1, 0.5, 0}, {2.5, 1.25}},   // +X face, +Y half up: t = 0.25
-                 {{0.5, 0, 1}, {1.75, 1.5}},   // +Z face: +X to the right
-                 {{0, 1, 0.5}, {1.5, 0.75}},   // +Y face: +Z towards the +Z face below
-                 {{1, 1, 1}, {2.0, 1.0}}});  // a corner: ties go to the x face
+                {{{1, 0, 0}, {2.5, 1.5}},
+                 {{-1, 0, 0}, {0.5, 1.5}},
+                 {{0, 1, 0}, {1.5, 0.5}},
+                 {{0, -1, 0}, {1.5, 2.5}},
+                 {{0, 0, 1}, {1.5, 1.5}},
+                 {{0, 0, -1}, {3.5, 1.5}},
+                 {{1, 0.5, 0}, {2.5, 1.25}},  // +X face, +Y half up: t = 0.25
+                 {{0.5, 0, 1}, {1.75, 1.5}},  // +Z face: +X to the right
+                 {{0, 1, 0.5}, {1.5, 0.75}},  // +Y face: +Z towards the +Z face below
+                 {{1, 1, 1}, {2.0, 1.0}}});   // a corner: ties go to the x face
     expectKnown(LayoutSpec::withSize(LayoutKind::Cube, n, Convention::GL, CubeArrangement::VCross),
-                {{{0, 0, -1}, {1.5, 3.5}}, {{0.5, 0, -1}, {1.75, 3.5}}, {{0, 0.5, -1}, {1.5, 3.75}},
-                 {{0, 1, 0}, {1.5, 0.5}}, {{0, -1, 0}, {1.5, 2.5}}});
+                {{{0, 0, -1}, {1.5, 3.5}},
+                 {{0.5, 0, -1}, {1.75, 3.5}},
+                 {{0, 0.5, -1}, {1.5, 3.75}},
+                 {{0, 1, 0}, {1.5, 0.5}},
+                 {{0, -1, 0}, {1.5, 2.5}}});
     expectKnown(LayoutSpec::withSize(LayoutKind::Cube, n, Convention::GL, CubeArrangement::Grid3x2),
-                {{{1, 0, 0}, {0.5, 0.5}}, {{-1, 0, 0}, {1.5, 0.5}}, {{0, 1, 0}, {2.5, 0.5}},
-                 {{0, -1, 0}, {0.5, 1.5}}, {{0, 0, 1}, {1.5, 1.5}}, {{0, 0, -1}, {2.5, 1.5}}});
+                {{{1, 0, 0}, {0.5, 0.5}},
+                 {{-1, 0, 0}, {1.5, 0.5}},
+                 {{0, 1, 0}, {2.5, 0.5}},
+                 {{0, -1, 0}, {0.5, 1.5}},
+                 {{0, 0, 1}, {1.5, 1.5}},
+                 {{0, 0, -1}, {2.5, 1.5}}});
     expectKnown(LayoutSpec::withSize(LayoutKind::Cube, n, Convention::GL, CubeArrangement::HStrip),
                 {{{0, 0, 1}, {4.5, 0.5}}, {{0, -1, 0}, {3.5, 0.5}}});
     expectKnown(LayoutSpec::withSize(LayoutKind::Cube, n, Convention::GL, CubeArrangement::VStrip),
                 {{{0, 0, 1}, {0.5, 4.5}}, {{0, 0, -1}, {0.5, 5.5}}});
     // Angular: theta = pi r, +X at r = 1/2 to the right, +Y up; -Z on the rim.
-    expectKnown(LayoutSpec::withSize(LayoutKind::Angular, n),
-                {{{0, 0, 1}, {0.5, 0.5}}, {{1, 0, 0}, {0.75, 0.5}}, {{0, 1, 0}, {0.5, 0.25}},
-                 {{-1, 0, 0}, {0.25, 0.5}}, {{0, -1, 0}, {0.5, 0.75}}, {{0, 0, -1}, {1.0, 0.5}}});
+    expectKnown(LayoutSpec::withSize(LayoutKind::Angular, n), {{{0, 0, 1}, {0.5, 0.5}},
+                                                               {{1, 0, 0}, {0.75, 0.5}},
+                                                               {{0, 1, 0}, {0.5, 0.25}},
+                                                               {{-1, 0, 0}, {0.25, 0.5}},
+                                                               {{0, -1, 0}, {0.5, 0.75}},
+                                                               {{0, 0, -1}, {1.0, 0.5}}});
     // Mirror ball: theta = 2 asin r, so +X sits at r = sin(pi/4).
     {
         const double r = std::sqrt(0.5);
         expectKnown(LayoutSpec::withSize(LayoutKind::MirrorBall, n),
-                    {{{0, 0, 1}, {0.5, 0.5}}, {{1, 0, 0}, {0.5 + 0.5 * r, 0.5}},
-                     {{0, 1, 0}, {0.5, 0.5 - 0.5 * r}}, {{0, 0, -1}, {1.0, 0.5}}});
+                    {{{0, 0, 1}, {0.5, 0.5}},
+                     {{1, 0, 0}, {0.5 + 0.5 * r, 0.5}},
+                     {{0, 1, 0}, {0.5, 0.5 - 0.5 * r}},
+                     {{0, 0, -1}, {1.0, 0.5}}});
     }
     // Dual paraboloid: front | back, the equator on both rims.
     expectKnown(LayoutSpec::withSize(LayoutKind::Paraboloid, n),
-                {{{0, 0, 1}, {0.5, 0.5}}, {{0, 0, -1}, {1.5, 0.5}}, {{0, 1, 0}, {0.5, 0.0}},
+                {{{0, 0, 1}, {0.5, 0.5}},
+                 {{0, 0, -1}, {1.5, 0.5}},
+                 {{0, 1, 0}, {0.5, 0.0}},
                  {{1, 0, 1}, {0.5 + 0.5 * std::tan(kPi / 8), 0.5}},
                  {{1, 0, -1}, {1.5 + 0.5 * std::tan(kPi / 8), 0.5}}});
     // Octahedral (pbrt-v4: v grows down the rows): +X right edge, +Y bottom edge, -Z corner.
     for (auto k : {LayoutKind::Octahedral, LayoutKind::EqualAreaOctahedral})
-        expectKnown(LayoutSpec::withSize(k, n),
-                    {{{0, 0, 1}, {0.5, 0.5}}, {{1, 0, 0}, {1.0, 0.5}}, {{-1, 0, 0}, {0.0, 0.5}},
-                     {{0, 1, 0}, {0.5, 1.0}}, {{0, -1, 0}, {0.5, 0.0}}, {{0, 0, -1}, {1.0, 1.0}}});
+        expectKnown(LayoutSpec::withSize(k, n), {{{0, 0, 1}, {0.5, 0.5}},
+                                                 {{1, 0, 0}, {1.0, 0.5}},
+                                                 {{-1, 0, 0}, {0.0, 0.5}},
+                                                 {{0, 1, 0}, {0.5, 1.0}},
+                                                 {{0, -1, 0}, {0.5, 0.0}},
+                                                 {{0, 0, -1}, {1.0, 1.0}}});
 }
 
 TEST(Layouts, FrontParaboloidRimStaysInFrontHalf) {
@@ -191,16 +225,20 @@ TEST(Layouts, TexelSolidAngleMatchesIntegratedAreaElement) {
             for (double cy : {0.0, 1.0})
                 for (double cx : {0.0, 1.0})
                     if (!L->inside({i + cx, j + cy})) whole = false;
-            if (!whole || (spec.kind == LayoutKind::Cube && L->chart({i + 0.5, j + 0.5}) < 0)) continue;
-            if (spec.kind == LayoutKind::Cube && (L->chart({i + 0.0, j + 0.0}) != L->chart({i + 0.5, j + 0.5}))) {
+            if (!whole || (spec.kind == LayoutKind::Cube && L->chart({i + 0.5, j + 0.5}) < 0))
+                continue;
+            if (spec.kind == LayoutKind::Cube &&
+                (L->chart({i + 0.0, j + 0.0}) != L->chart({i + 0.5, j + 0.5}))) {
                 continue;
             }
             const int m = 24;
             double s = 0;
             for (int b = 0; b < m; ++b)
-                for (int a = 0; a < m; ++a) s += L->areaElement({i + (a + 0.5) / m, j + (b + 0.5) / m});
+                for (int a = 0; a < m; ++a)
+                    s += L->areaElement({i + (a + 0.5) / m, j + (b + 0.5) / m});
             s /= m * m;
-            EXPECT_NEAR(s / L->texelSolidAngle(i, j), 1.0, 2e-3) << name(spec) << " texel " << i << "," << j;
+            EXPECT_NEAR(s / L->texelSolidAngle(i, j), 1.0, 2e-3)
+                << name(spec) << " texel " << i << "," << j;
             ++checked;
         }
         EXPECT_GT(checked, 10) << name(spec);
@@ -222,16 +260,20 @@ TEST(Layouts, JacobianMatchesFiniteDifferences) {
                 !L->direction({p.x - h, p.y}, &xm) || !L->direction({p.x, p.y + h}, &yp) ||
                 !L->direction({p.x, p.y - h}, &ym))
                 continue;
-            if (L->chart({p.x + h, p.y}) != L->chart(p) || L->chart({p.x - h, p.y}) != L->chart(p) ||
+            if (L->chart({p.x + h, p.y}) != L->chart(p) ||
+                L->chart({p.x - h, p.y}) != L->chart(p) ||
                 L->chart({p.x, p.y + h}) != L->chart(p) || L->chart({p.x, p.y - h}) != L->chart(p))
                 continue;
             // Octahedral layouts have folds; skip points whose stencil straddles one.
             double u = 2 * p.x / L->width() - 1, v = 2 * p.y / L->height() - 1;
-            if ((spec.kind == LayoutKind::Octahedral || spec.kind == LayoutKind::EqualAreaOctahedral) &&
-                (std::abs(u) < 1e-2 || std::abs(v) < 1e-2 || std::abs(std::abs(u) + std::abs(v) - 1) < 1e-2))
+            if ((spec.kind == LayoutKind::Octahedral ||
+                 spec.kind == LayoutKind::EqualAreaOctahedral) &&
+                (std::abs(u) < 1e-2 || std::abs(v) < 1e-2 ||
+                 std::abs(std::abs(u) + std::abs(v) - 1) < 1e-2))
                 continue;
             if (isCircular(spec.kind)) {
-                double a = 2 * std::fmod(p.x, L->height()) / L->height() - 1, b = 1 - 2 * p.y / L->height();
+                double a = 2 * std::fmod(p.x, L->height()) / L->height() - 1,
+                       b = 1 - 2 * p.y / L->height();
                 if (a * a + b * b > 0.95) continue;
             }
             Jacobian J = L->jacobian(p);
@@ -259,12 +301,15 @@ TEST(Layouts, CrossesUnfoldContinuouslyAcrossEveryTouchingEdge) {
                 for (auto [di, dj] : {std::pair{1, 0}, std::pair{0, 1}}) {
                     Vec3 b;
                     if (!L->direction({i + di + 0.5, j + dj + 0.5}, &b)) continue;
-                    const bool across = L->chart({i + 0.5, j + 0.5}) != L->chart({i + di + 0.5, j + dj + 0.5});
+                    const bool across =
+                        L->chart({i + 0.5, j + 0.5}) != L->chart({i + di + 0.5, j + dj + 0.5});
                     const double ang = angleBetween(a, b);
                     // Strips and the 3x2 grid also put faces side by side that do not share
                     // an edge on the cube; only crosses must be continuous everywhere.
-                    if (across && arr != CubeArrangement::HCross && arr != CubeArrangement::VCross) continue;
-                    EXPECT_LT(ang, 2.0 / n * 1.0001) << arrangementName(arr) << " at " << i << "," << j;
+                    if (across && arr != CubeArrangement::HCross && arr != CubeArrangement::VCross)
+                        continue;
+                    EXPECT_LT(ang, 2.0 / n * 1.0001)
+                        << arrangementName(arr) << " at " << i << "," << j;
                     EXPECT_GT(ang, 0.25 / n) << arrangementName(arr) << " at " << i << "," << j;
                     acrossFaces += across;
                 }
@@ -286,7 +331,8 @@ TEST(Layouts, ExtendedDirectionFindsTheNeighbouringTexel) {
                 Vec3 d;
                 if (!L->direction(c, &d)) continue;
                 const int ch = L->chart(c);
-                for (auto [di, dj] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+                for (auto [di, dj] :
+                     {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
                     Vec2 q{c.x + di, c.y + dj};
                     Vec3 e = L->extendedDirection(q, ch);
                     ASSERT_NEAR(length(e), 1.0, 1e-12);
@@ -294,11 +340,14 @@ TEST(Layouts, ExtendedDirectionFindsTheNeighbouringTexel) {
                     // smooth across the edge), within a factor that allows for the strong
                     // non-linearity at circular rims.
                     Vec3 in;
-                    if (!L->direction({c.x - di, c.y - dj}, &in) || L->chart({c.x - di, c.y - dj}) != ch) continue;
+                    if (!L->direction({c.x - di, c.y - dj}, &in) ||
+                        L->chart({c.x - di, c.y - dj}) != ch)
+                        continue;
                     const double step = angleBetween(d, in);
                     if (step < 1e-9) continue;
                     EXPECT_NEAR(std::log(angleBetween(d, e) / step), 0.0,
-                                std::log(spec.kind == LayoutKind::MirrorBall ? 4.0 : 3.0)) << name(spec) << " at " << i << "," << j;
+                                std::log(spec.kind == LayoutKind::MirrorBall ? 4.0 : 3.0))
+                        << name(spec) << " at " << i << "," << j;
                 }
             }
     }
@@ -332,6 +381,9 @@ TEST(Layouts, RejectsSizesThatDoNotFit) {
     EXPECT_THROW(makeLayout(spec(LayoutKind::Angular, 100, 80)), std::exception);
     EXPECT_THROW(makeLayout(spec(LayoutKind::Paraboloid, 100, 100)), std::exception);
     EXPECT_THROW(makeLayout(spec(LayoutKind::LatLong, 0, 10)), std::exception);
+    EXPECT_THROW(makeLayout(spec(LayoutKind::LatLong, 4259841, 3)),
+                 std::exception);  // a fuzzed header
+    EXPECT_THROW(makeLayout(spec(LayoutKind::LatLong, 101, 50)), std::exception);
 }
 
 TEST(LayoutNames, RoundTrip) {

@@ -97,10 +97,11 @@ struct Case {
 TEST(Resample, EveryPairOfLayoutsMatchesExactTexelAverages) {
     // Tolerances sit 2-3x above what this implementation measures (printed below); the
     // flux bound is the 0.1% the resampler promises for band-limited inputs.
-    std::vector<Case> cases = {{"constant", constantEnv(), 1e-6, 1e-6},
-                               {"linear", linearEnv(), 1.5e-3, 1e-3},
-                               {"sh2", shEnv(), 1.5e-3, 1e-3},
-                               {"vmf", vmfEnv(), 3e-2, 1e-3}};  // worst: mirror-ball source, lobe near its -Z rim
+    std::vector<Case> cases = {
+        {"constant", constantEnv(), 1e-6, 1e-6},
+        {"linear", linearEnv(), 1.5e-3, 1e-3},
+        {"sh2", shEnv(), 1.5e-3, 1e-3},
+        {"vmf", vmfEnv(), 3e-2, 1e-3}};  // worst: mirror-ball source, lobe near its -Z rim
     const auto specs = comparableSpecs();
     std::map<std::string, std::vector<Image>> srcImages;
     for (auto& cs : cases) {
@@ -114,7 +115,8 @@ TEST(Resample, EveryPairOfLayoutsMatchesExactTexelAverages) {
                 ResampleResult r = resample(src, *from, *to);
                 Image ref = rasterize(cs.env, *to, 4);
                 double e = relRmse(r.image, ref, *to);
-                EXPECT_LT(e, cs.tolerance) << cs.name << ": " << ss.describe() << " -> " << ds.describe();
+                EXPECT_LT(e, cs.tolerance)
+                    << cs.name << ": " << ss.describe() << " -> " << ds.describe();
                 EXPECT_LT(r.relativeFluxDifference, cs.fluxTolerance)
                     << cs.name << ": " << ss.describe() << " -> " << ds.describe();
                 if (e > worst) {
@@ -124,8 +126,8 @@ TEST(Resample, EveryPairOfLayoutsMatchesExactTexelAverages) {
                 worstFlux = std::max(worstFlux, r.relativeFluxDifference);
             }
         }
-        std::printf("[resample] %-8s worst rel. RMSE %.2e (%s), worst flux diff %.2e\n", cs.name, worst,
-                    worstPair.c_str(), worstFlux);
+        std::printf("[resample] %-8s worst rel. RMSE %.2e (%s), worst flux diff %.2e\n", cs.name,
+                    worst, worstPair.c_str(), worstFlux);
     }
 }
 
@@ -137,10 +139,12 @@ TEST(Resample, SmallSunKeepsItsFlux) {
         Image src = rasterize(env, *from, 4);
         auto f = computeFlux(src, *from);
         EXPECT_NEAR(f[0] / exact[0], 1.0, 1e-3) << "rasterized " << ss.describe();
-        for (LayoutKind k : {LayoutKind::Cube, LayoutKind::LatLong, LayoutKind::EqualAreaOctahedral}) {
+        for (LayoutKind k :
+             {LayoutKind::Cube, LayoutKind::LatLong, LayoutKind::EqualAreaOctahedral}) {
             auto to = makeLayout(LayoutSpec::withSize(k, 48));
             ResampleResult r = resample(src, *from, *to);
-            EXPECT_LT(r.relativeFluxDifference, 2e-2) << ss.describe() << " -> " << to->spec().describe();
+            EXPECT_LT(r.relativeFluxDifference, 2e-2)
+                << ss.describe() << " -> " << to->spec().describe();
         }
     }
 }
@@ -210,7 +214,8 @@ TEST(Resample, NoSeamsAtFaceEdgesPolesOrTheLatLongSeam) {
         double seamB = 0, innerB = 0;
         for (int j = 0; j < lat->height(); ++j)
             for (int i = 0; i < lat->width(); ++i) {
-                const bool edge = i == 0 || i == lat->width() - 1 || j == 0 || j == lat->height() - 1;
+                const bool edge =
+                    i == 0 || i == lat->width() - 1 || j == 0 || j == lat->height() - 1;
                 const double e = std::abs(back.at(i, j)[0] - latImg.at(i, j)[0]);
                 (edge ? seamB : innerB) = std::max(edge ? seamB : innerB, e);
             }
@@ -225,7 +230,8 @@ TEST(Resample, BitIdenticalForAnyThreadCount) {
     auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 40));
     ResampleOptions o1, o2, o3;
     o1.threads = 1, o2.threads = 2, o3.threads = 5;
-    auto a = resample(src, *from, *to, o1), b = resample(src, *from, *to, o2), c = resample(src, *from, *to, o3);
+    auto a = resample(src, *from, *to, o1), b = resample(src, *from, *to, o2),
+         c = resample(src, *from, *to, o3);
     ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());
     EXPECT_EQ(0, std::memcmp(a.image.pixels.data(), b.image.pixels.data(), a.image.bytes()));
     EXPECT_EQ(0, std::memcmp(a.image.pixels.data(), c.image.pixels.data(), a.image.bytes()));

@@ -22,8 +22,9 @@ std::vector<LayoutSpec> everyLayoutSpec(int n) {
     std::vector<LayoutSpec> v;
     for (LayoutKind k : allLayoutKinds()) {
         if (k == LayoutKind::Cube) {
-            for (auto a : {CubeArrangement::HCross, CubeArrangement::VCross, CubeArrangement::HStrip,
-                           CubeArrangement::VStrip, CubeArrangement::Grid3x2, CubeArrangement::OpenEXR})
+            for (auto a :
+                 {CubeArrangement::HCross, CubeArrangement::VCross, CubeArrangement::HStrip,
+                  CubeArrangement::VStrip, CubeArrangement::Grid3x2, CubeArrangement::OpenEXR})
                 v.push_back(LayoutSpec::withSize(k, n, Convention::GL, a));
         } else if (k == LayoutKind::LatLong) {
             for (auto c : {Convention::GL, Convention::OpenEXR, Convention::ZUp})
@@ -40,6 +41,8 @@ std::string sharedPath(const std::string& rel) {
     return std::filesystem::exists(p) ? p.string() : std::string();
 }
 
-bool haveShared() { return std::filesystem::exists(std::filesystem::path(ENVMAP_SHARED_DIR) / "maps"); }
+bool haveShared() {
+    return std::filesystem::exists(std::filesystem::path(ENVMAP_SHARED_DIR) / "maps");
+}
 
 }  // namespace envmap::test

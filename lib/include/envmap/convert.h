@@ -24,11 +24,11 @@ struct ConvertOptions {
     std::string output;  // likewise
     LayoutHints from;    // overrides detection
     LayoutKind to = LayoutKind::Cube;
-    int size = 0;        // face / disc / square / paraboloid half side; lat-long height.
-                         // 0 keeps the source's angular resolution
+    int size = 0;  // face / disc / square / paraboloid half side; lat-long height.
+                   // 0 keeps the source's angular resolution
     Convention toConvention = Convention::GL;
     std::optional<CubeArrangement> toArrangement;  // default: hcross (exr for openexr)
-    Orientation rotate;  // applied to the environment (yaw, pitch, roll, flip)
+    Orientation rotate;   // applied to the environment (yaw, pitch, roll, flip)
     double exposure = 0;  // stops
     ResampleOptions resample;
     NanPolicy nan = NanPolicy::Keep;

@@ -33,6 +33,12 @@ struct Detection {
 // Throws Error(Input) naming `path` when the size fits no layout or is ambiguous.
 Detection detectLayout(const Image& img, const std::string& path, const LayoutHints& hints = {});
 
+// The shape test of detectLayout, on the header's size alone, so that a file whose size
+// fits no layout (a fuzzed 4259841 x 3 header) is refused before its pixels are
+// allocated. Throws Error(Input) naming `path`.
+void checkLayoutShape(int width, int height, const std::string& path,
+                      const LayoutHints& hints = {});
+
 // Metadata that lets detectLayout recognize a file envmap wrote (and OpenEXR's attribute
 // for openexr-convention lat-long and exr cubes, which other tools read).
 void tagLayout(Image& img, const LayoutSpec& spec);

@@ -10,18 +10,18 @@
 namespace envmap {
 
 enum class ErrorKind {
-    Usage = 2,     // the request itself is wrong: unknown layout, bad option value
-    Input = 1,     // an input file is missing, unreadable, corrupt or not an environment map
-    Output = 1,    // an output cannot be written
+    Usage = 2,   // the request itself is wrong: unknown layout, bad option value
+    Input = 1,   // an input file is missing, unreadable, corrupt or not an environment map
+    Output = 1,  // an output cannot be written
 };
 
 class Error : public std::runtime_error {
-public:
+  public:
     Error(ErrorKind kind, const std::string& what) : std::runtime_error(what), kind_(kind) {}
     ErrorKind kind() const { return kind_; }
     int exitCode() const { return static_cast<int>(kind_); }
 
-private:
+  private:
     ErrorKind kind_;
 };
 

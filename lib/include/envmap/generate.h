@@ -39,12 +39,12 @@ std::vector<double> environmentFlux(const Environment& env, int quadratureSide =
 
 struct SkyParams {
     Vec3 sunDirection = normalize(Vec3{0.5, 0.55, -0.65});
-    double sunRadiusDeg = 0.53;       // the Sun's angular radius is 0.265 deg; doubled so that
-                                      // small sample maps keep it visible
-    double sunRadiance = 20000;       // thousands times the sky, as the real Sun
+    double sunRadiusDeg = 0.53;  // the Sun's angular radius is 0.265 deg; doubled so that
+                                 // small sample maps keep it visible
+    double sunRadiance = 20000;  // thousands times the sky, as the real Sun
     double skyZenith = 0.6, skyHorizon = 1.6;  // blue-white gradient scale
     double groundAlbedo = 0.25;
-    bool orientationGrid = false;     // 15-degree grid plus coloured axis markers
+    bool orientationGrid = false;  // 15-degree grid plus coloured axis markers
 };
 // A physically plausible clear sky: a zenith-to-horizon gradient brightened around the sun
 // (a Henyey-Greenstein-like aureole), a sun disc, and a grey ground lit by sky and sun.

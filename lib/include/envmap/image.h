@@ -6,8 +6,8 @@
 #include <cstddef>
 #include <map>
 #include <memory>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace envmap {

@@ -61,12 +61,16 @@ bool isHalfPattern(const std::string& path);
 const char* faceFileName(int face);  // px nx py ny pz nz (OpenGL face order)
 // Six files -> one horizontal strip (+X -X +Y -Y +Z -Z). On input the face names
 // px.., posx.., +x.. (and upper case) are accepted.
-Image readCubeFaces(const std::string& pattern, const ReadOptions& options = {}, FileInfo* info = nullptr);
+Image readCubeFaces(const std::string& pattern, const ReadOptions& options = {},
+                    FileInfo* info = nullptr);
 void writeCubeFaces(const std::string& pattern, const Image& hstrip, const WriteOptions& options);
 // Two files (front, back) <-> one 2N x N image.
-Image readParaboloidHalves(const std::string& pattern, const ReadOptions& options = {}, FileInfo* info = nullptr);
-void writeParaboloidHalves(const std::string& pattern, const Image& img, const WriteOptions& options);
-std::string expandPattern(const std::string& pattern, const std::string& token, const std::string& value);
+Image readParaboloidHalves(const std::string& pattern, const ReadOptions& options = {},
+                           FileInfo* info = nullptr);
+void writeParaboloidHalves(const std::string& pattern, const Image& img,
+                           const WriteOptions& options);
+std::string expandPattern(const std::string& pattern, const std::string& token,
+                          const std::string& value);
 
 // SIGINT/SIGTERM handlers that remove temporary outputs still being written, then exit
 // with the conventional 128 + signal status.

@@ -24,7 +24,8 @@ struct FileReport {
     std::map<std::string, std::string> metadata;
 };
 
-FileReport describeFile(const std::string& path, const LayoutHints& hints = {}, size_t maxBytes = 0);
+FileReport describeFile(const std::string& path, const LayoutHints& hints = {},
+                        size_t maxBytes = 0);
 std::string toJson(const FileReport& r);
 std::string toText(const FileReport& r);
 

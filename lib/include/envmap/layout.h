@@ -84,7 +84,15 @@
 
 namespace envmap {
 
-enum class LayoutKind { LatLong, Cube, Angular, MirrorBall, Paraboloid, Octahedral, EqualAreaOctahedral };
+enum class LayoutKind {
+    LatLong,
+    Cube,
+    Angular,
+    MirrorBall,
+    Paraboloid,
+    Octahedral,
+    EqualAreaOctahedral
+};
 
 // Named presets where ecosystems disagree (see the table in docs/conventions.md).
 enum class Convention { GL, OpenEXR, ZUp };
@@ -132,7 +140,7 @@ struct LayoutSpec {
 };
 
 class Layout {
-public:
+  public:
     explicit Layout(const LayoutSpec& spec);
     virtual ~Layout() = default;
     Layout(const Layout&) = delete;
@@ -150,10 +158,17 @@ public:
     bool inside(Vec2 p) const { return localInside(p); }
     // position() for texture lookups: may trade exactness for speed (lat-long uses a
     // polynomial atan2 good to 2e-8 rad, i.e. 1e-4 texel at 16K).
-    Vec2 lookupPosition(Vec3 d) const { return localLookupPosition(identityFrame_ ? d : toLocal_ * d); }
+    Vec2 lookupPosition(Vec3 d) const {
+        return localLookupPosition(identityFrame_ ? d : toLocal_ * d);
+    }
 
     // dD/dp at p (inside the valid region), world frame.
     Jacobian jacobian(Vec2 p) const;
+    // direction() and jacobian() at once (one chart and face computation); false outside.
+    bool directionAndJacobian(Vec2 p, Vec3* d, Jacobian* j) const;
+    // For a filter tap at q, evaluated with chart c's formula: the direction and the area
+    // element (0 when q is outside the valid region: the tap is skipped).
+    double tap(Vec2 q, int c, Vec3* d) const;
     // dD/dp at position(d), computed from d where that is cheaper (no trigonometry).
     Jacobian jacobianAt(Vec3 d) const;
     // Solid angle per pixel^2 at p: |dD/dx x dD/dy|.
@@ -188,11 +203,21 @@ public:
     // Largest k such that the layout exists at (width >> k, height >> k) exactly.
     int maxPyramidLevels() const;
 
-protected:
+  protected:
     virtual bool localDirection(Vec2 p, Vec3* d) const = 0;
     virtual Vec2 localPosition(Vec3 d) const = 0;
     virtual Vec2 localLookupPosition(Vec3 d) const { return localPosition(d); }
     virtual Jacobian localJacobianAt(Vec3 d) const { return localJacobian(localPosition(d)); }
+    virtual bool localDirectionAndJacobian(Vec2 p, Vec3* d, Jacobian* j) const {
+        if (!localDirection(p, d)) return false;
+        *j = localJacobian(p);
+        return true;
+    }
+    virtual double localTap(Vec2 q, int c, Vec3* d) const {
+        if (!localInside(q)) return 0.0;
+        *d = localExtended(q, c);
+        return localAreaElement(q);
+    }
     virtual bool localInside(Vec2 p) const = 0;
     virtual Vec3 localExtended(Vec2 p, int c) const = 0;
     // Default: central differences of localExtended (double; error ~1e-10 relative).
@@ -201,7 +226,7 @@ protected:
 
     LayoutSpec spec_;
 
-private:
+  private:
     Mat3 toWorld_, toLocal_;
     bool identityFrame_;
 };

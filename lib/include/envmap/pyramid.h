@@ -15,7 +15,7 @@
 namespace envmap {
 
 class Pyramid {
-public:
+  public:
     // `level0` and `layout` must outlive the pyramid (level 0 is not copied). At most
     // `maxLevels` reductions are built (-1: down to the smallest size the layout allows).
     Pyramid(const Image& level0, const Layout& layout, int threads = 0, int maxLevels = -1);
@@ -33,7 +33,7 @@ public:
     // The level-0 texel containing d.
     void nearest(Vec3 d, float* out) const;
 
-private:
+  private:
     // Texel (i, j) of level k as seen from a lookup in chart c; false if it has no valid
     // counterpart (outside a disc and not reachable by direction).
     bool resolveTexel(int k, int i, int j, int c, int* ri, int* rj) const;

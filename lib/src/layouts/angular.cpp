@@ -8,8 +8,12 @@
 namespace envmap::detail {
 namespace {
 
-double angularTheta(double r) { return kPi * r; }
-double angularRadius(double theta) { return theta / kPi; }
+double angularTheta(double r) {
+    return kPi * r;
+}
+double angularRadius(double theta) {
+    return theta / kPi;
+}
 // sin(theta) dtheta dpsi = (pi sin(pi r) / r) r dr dpsi.
 double angularDensity(double r2) {
     const double r = std::sqrt(r2);
@@ -17,7 +21,7 @@ double angularDensity(double r2) {
 }
 
 class Angular final : public DiscLayout {
-public:
+  public:
     explicit Angular(const LayoutSpec& s)
         : DiscLayout(s, {angularTheta, angularRadius, angularDensity}) {}
 };

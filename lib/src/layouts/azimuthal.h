@@ -3,17 +3,18 @@
 // angle theta = g(r) from the disc's pole, azimuth psi. a runs to the right, b up.
 #pragma once
 
+#include <envmap/vec.h>
+
 #include <cmath>
 
 #include "../solid_angle.h"
-#include <envmap/vec.h>
 
 namespace envmap::detail {
 
 struct AzimuthalMap {
-    double (*theta)(double r);         // g(r), continued past r = 1 across the far pole
-    double (*radius)(double theta);    // g^-1, theta in [0, pi]
-    double (*density)(double r2);      // dOmega / (da db) = sin(g) g' / r
+    double (*theta)(double r);       // g(r), continued past r = 1 across the far pole
+    double (*radius)(double theta);  // g^-1, theta in [0, pi]
+    double (*density)(double r2);    // dOmega / (da db) = sin(g) g' / r
 };
 
 // Direction (pole +Z) of disc point (a, b) under map m, for any r (extended past the rim).

@@ -41,31 +41,63 @@ struct Arrangement {
 Arrangement arrangementTable(CubeArrangement a) {
     switch (a) {
         case CubeArrangement::HCross:
-            return {4, 3, {{2, 1, false}, {0, 1, false}, {1, 0, false},
-                           {1, 2, false}, {1, 1, false}, {3, 1, false}}};
+            return {4,
+                    3,
+                    {{2, 1, false},
+                     {0, 1, false},
+                     {1, 0, false},
+                     {1, 2, false},
+                     {1, 1, false},
+                     {3, 1, false}}};
         case CubeArrangement::VCross:
-            return {3, 4, {{2, 1, false}, {0, 1, false}, {1, 0, false},
-                           {1, 2, false}, {1, 1, false}, {1, 3, true}}};
+            return {3,
+                    4,
+                    {{2, 1, false},
+                     {0, 1, false},
+                     {1, 0, false},
+                     {1, 2, false},
+                     {1, 1, false},
+                     {1, 3, true}}};
         case CubeArrangement::HStrip:
-            return {6, 1, {{0, 0, false}, {1, 0, false}, {2, 0, false},
-                           {3, 0, false}, {4, 0, false}, {5, 0, false}}};
+            return {6,
+                    1,
+                    {{0, 0, false},
+                     {1, 0, false},
+                     {2, 0, false},
+                     {3, 0, false},
+                     {4, 0, false},
+                     {5, 0, false}}};
         case CubeArrangement::VStrip:
         case CubeArrangement::OpenEXR:
-            return {1, 6, {{0, 0, false}, {0, 1, false}, {0, 2, false},
-                           {0, 3, false}, {0, 4, false}, {0, 5, false}}};
+            return {1,
+                    6,
+                    {{0, 0, false},
+                     {0, 1, false},
+                     {0, 2, false},
+                     {0, 3, false},
+                     {0, 4, false},
+                     {0, 5, false}}};
         case CubeArrangement::Grid3x2:
-            return {3, 2, {{0, 0, false}, {1, 0, false}, {2, 0, false},
-                           {0, 1, false}, {1, 1, false}, {2, 1, false}}};
+            return {3,
+                    2,
+                    {{0, 0, false},
+                     {1, 0, false},
+                     {2, 0, false},
+                     {0, 1, false},
+                     {1, 1, false},
+                     {2, 1, false}}};
     }
     return {};
 }
 
 // F(a, b) = atan2(ab, sqrt(a^2 + b^2 + 1)): the solid angle of the face rectangle [0,a]x[0,b]
 // seen from the cube centre; texel solid angles are its corner differences.
-double cornerArea(double a, double b) { return std::atan2(a * b, std::sqrt(a * a + b * b + 1)); }
+double cornerArea(double a, double b) {
+    return std::atan2(a * b, std::sqrt(a * a + b * b + 1));
+}
 
 class Cube final : public Layout {
-public:
+  public:
     explicit Cube(const LayoutSpec& s)
         : Layout(s),
           arr_(arrangementTable(s.arrangement)),
@@ -77,20 +109,23 @@ public:
                             std::to_string(arr_.cellsX) + ":" + std::to_string(arr_.cellsY) +
                             " image of square faces, got " + std::to_string(s.width) + "x" +
                             std::to_string(s.height));
+        invN_ = 1.0 / n_;
         edge_ = s.edgeSampled();
         if (edge_ && n_ < 2) throw Error(ErrorKind::Usage, "edge-sampled cube needs faces >= 2 px");
         axes_ = s.arrangement == CubeArrangement::OpenEXR ? kExrFaces : kGLFaces;
         off_ = edge_ ? 0.5 : 0.0;
         sn_ = edge_ ? n_ - 1 : n_;
         for (int c = 0; c < arr_.cellsX * arr_.cellsY; ++c) cellFace_[c] = -1;
-        for (int f = 0; f < 6; ++f) cellFace_[arr_.faces[f].cy * arr_.cellsX + arr_.faces[f].cx] = f;
+        for (int f = 0; f < 6; ++f)
+            cellFace_[arr_.faces[f].cy * arr_.cellsX + arr_.faces[f].cx] = f;
     }
 
     int faceSize() const { return n_; }
 
     int chart(Vec2 p) const override {
         if (p.x < 0 || p.y < 0 || p.x >= width() || p.y >= height()) return -1;
-        return cellFace_[static_cast<int>(p.y / n_) * arr_.cellsX + static_cast<int>(p.x / n_)];
+        return cellFace_[static_cast<int>(p.y * invN_) * arr_.cellsX +
+                         static_cast<int>(p.x * invN_)];
     }
 
     double texelSolidAngle(int i, int j) const override {
@@ -123,7 +158,7 @@ public:
         return cellFace_[cy * arr_.cellsX + cx] >= 0;
     }
 
-protected:
+  protected:
     double toFace(double f) const { return 2.0 * (f - off_) / sn_ - 1.0; }
 
     // In-face coordinates (sc, tc) of p relative to face f's cell (beyond [-1,1] outside it).
@@ -165,9 +200,12 @@ protected:
     Vec2 localPosition(Vec3 d) const override {
         const double ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
         int f;
-        if (ax >= ay && ax >= az) f = d.x >= 0 ? 0 : 1;
-        else if (ay >= az) f = d.y >= 0 ? 2 : 3;
-        else f = d.z >= 0 ? 4 : 5;
+        if (ax >= ay && ax >= az)
+            f = d.x >= 0 ? 0 : 1;
+        else if (ay >= az)
+            f = d.y >= 0 ? 2 : 3;
+        else
+            f = d.z >= 0 ? 4 : 5;
         const FaceAxes& a = axes_[f];
         const double ma = std::abs(d[a.ma]);
         const double sc = std::clamp(a.scSign * d[a.sc] / ma, -1.0, 1.0);
@@ -181,14 +219,38 @@ protected:
         return {std::min(x0 + fx, std::nextafter(x0 + n_, 0.0)),
                 std::min(y0 + fy, std::nextafter(y0 + n_, 0.0))};
     }
+    bool localDirectionAndJacobian(Vec2 p, Vec3* d, Jacobian* j) const override {
+        const int f = chart(p);
+        if (f < 0 || (edge_ && !localInside(p))) return false;
+        double sc, tc;
+        faceCoords(p, f, &sc, &tc);
+        *j = faceJacobian(f, sc, tc, d);
+        return true;
+    }
+    double localTap(Vec2 q, int c, Vec3* d) const override {
+        const int f = chart(q);
+        if (f < 0 || (edge_ && !localInside(q))) return 0.0;
+        double sc, tc;
+        faceCoords(q, c, &sc, &tc);
+        const Vec3 v = faceVector(c, sc, tc);
+        const double r2 = dot(v, v), inv = 1.0 / std::sqrt(r2);
+        *d = inv * v;
+        const double k = 2.0 / sn_;
+        return k * k * inv / r2;
+    }
     Jacobian localJacobian(Vec2 p) const override {
         int f = chart(p);
         if (f < 0) f = 0;
         double sc, tc;
         faceCoords(p, f, &sc, &tc);
+        Vec3 d;
+        return faceJacobian(f, sc, tc, &d);
+    }
+    Jacobian faceJacobian(int f, double sc, double tc, Vec3* dir) const {
         const Vec3 v = faceVector(f, sc, tc);
         const double len = length(v);
         const Vec3 d = (1.0 / len) * v;
+        *dir = d;
         const FaceAxes& a = axes_[f];
         Vec3 esc{}, etc{};
         (a.sc == 0 ? esc.x : a.sc == 1 ? esc.y : esc.z) = a.scSign;
@@ -208,9 +270,10 @@ protected:
         return k * k / (r2 * std::sqrt(r2));
     }
 
-private:
+  private:
     Arrangement arr_;
     int n_;
+    double invN_ = 1.0;
     SymmetricTexelCache faceCache_;
     const FaceAxes* axes_;
     bool edge_;
@@ -220,6 +283,8 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Layout> makeCube(const LayoutSpec& spec) { return std::make_unique<Cube>(spec); }
+std::unique_ptr<Layout> makeCube(const LayoutSpec& spec) {
+    return std::make_unique<Cube>(spec);
+}
 
 }  // namespace envmap::detail

@@ -13,12 +13,13 @@
 namespace envmap::detail {
 
 class DiscLayout : public Layout {
-public:
+  public:
     DiscLayout(const LayoutSpec& s, AzimuthalMap m)
         : Layout(s), map_(m), cache_(s.width, [this](int i, int j) { return computeTexel(i, j); }) {
         if (s.width != s.height)
-            throw Error(ErrorKind::Usage, std::string(layoutName(s.kind)) + " needs a square image, got " +
-                                              std::to_string(s.width) + "x" + std::to_string(s.height));
+            throw Error(ErrorKind::Usage,
+                        std::string(layoutName(s.kind)) + " needs a square image, got " +
+                            std::to_string(s.width) + "x" + std::to_string(s.height));
         n_ = s.width;
     }
 
@@ -39,7 +40,7 @@ public:
         return {0.5 * (k * a + 1.0) * n_, 0.5 * (1.0 - k * b) * n_};
     }
 
-protected:
+  protected:
     double toA(double x) const { return 2.0 * x / n_ - 1.0; }
     double toB(double y) const { return 1.0 - 2.0 * y / n_; }
 
@@ -65,7 +66,7 @@ protected:
         return a * a + b * b <= 1.0 ? k * k * map_.density(a * a + b * b) : 0.0;
     }
 
-private:
+  private:
     double computeTexel(int i, int j) const {
         return azimuthalRectSolidAngle(map_, toA(i), toA(i + 1), toB(j + 1), toB(j));
     }

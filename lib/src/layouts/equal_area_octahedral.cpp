@@ -39,7 +39,7 @@ Vec2 sphereToSquare(Vec3 d) {  // returns (u, v) in [-1, 1]^2
 }
 
 class EqualAreaOctahedral final : public Layout {
-public:
+  public:
     explicit EqualAreaOctahedral(const LayoutSpec& s) : Layout(s) {
         requireSquare(s);
         n_ = s.width;
@@ -54,7 +54,7 @@ public:
 
     bool texelPartial(int, int) const override { return false; }
 
-protected:
+  protected:
     double toUV(double x) const { return 2.0 * x / n_ - 1.0; }
 
     bool localInside(Vec2 p) const override {
@@ -78,7 +78,7 @@ protected:
         return 4.0 * kPi / (static_cast<double>(n_) * n_);
     }
 
-private:
+  private:
     int n_ = 0;
 };
 

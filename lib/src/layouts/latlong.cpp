@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "../fast_math.h"
 #include "factories.h"
@@ -16,8 +17,12 @@ namespace {
 //   openexr a = pi - 2pi u   (mirror image, OpenEXR LatLongMap: u = 0.25 is +X)
 //   zup     a = 2pi u + pi/2 (the Z-up polar formula u = atan2(y', x')/2pi rotated into Y-up)
 class LatLong final : public Layout {
-public:
+  public:
     explicit LatLong(const LayoutSpec& s) : Layout(s) {
+        if (s.width != 2 * s.height)
+            throw Error(ErrorKind::Usage, "lat-long needs a 2:1 image, got " +
+                                              std::to_string(s.width) + "x" +
+                                              std::to_string(s.height));
         edge_ = s.edgeSampled();
         if (edge_ && (s.width < 2 || s.height < 2))
             throw Error(ErrorKind::Usage, "edge-sampled lat-long needs at least 2x2 pixels");
@@ -25,9 +30,15 @@ public:
         sx_ = edge_ ? s.width - 1 : s.width;
         sy_ = edge_ ? s.height - 1 : s.height;
         switch (s.convention) {
-            case Convention::GL: a0_ = -kPi, a1_ = 2 * kPi; break;
-            case Convention::OpenEXR: a0_ = kPi, a1_ = -2 * kPi; break;
-            case Convention::ZUp: a0_ = 0.5 * kPi, a1_ = 2 * kPi; break;
+            case Convention::GL:
+                a0_ = -kPi, a1_ = 2 * kPi;
+                break;
+            case Convention::OpenEXR:
+                a0_ = kPi, a1_ = -2 * kPi;
+                break;
+            case Convention::ZUp:
+                a0_ = 0.5 * kPi, a1_ = 2 * kPi;
+                break;
         }
     }
 
@@ -42,7 +53,8 @@ public:
     void rowSolidAngles(int j, double* out) const override {
         const double inner = texelSolidAngle(width() / 2, j);
         for (int i = 0; i < width(); ++i) out[i] = inner;
-        if (edge_) out[0] = texelSolidAngle(0, j), out[width() - 1] = texelSolidAngle(width() - 1, j);
+        if (edge_)
+            out[0] = texelSolidAngle(0, j), out[width() - 1] = texelSolidAngle(width() - 1, j);
     }
 
     bool texelPartial(int i, int j) const override {
@@ -53,7 +65,7 @@ public:
         return i0 >= 0 && j0 >= 0 && i0 + 1 < width() && j0 + 1 < height();
     }
 
-protected:
+  protected:
     double lat(double y) const { return kPi * (0.5 - (y - off_) / sy_); }
     double lon(double x) const { return a0_ + a1_ * (x - off_) / sx_; }
 
@@ -106,7 +118,7 @@ protected:
         return std::abs(a1_ / sx_) * (kPi / sy_) * std::max(0.0, std::cos(lat(p.y)));
     }
 
-private:
+  private:
     bool edge_;
     double off_, sx_, sy_, a0_ = 0, a1_ = 0;
 };

@@ -16,12 +16,16 @@ double mirrorTheta(double r) {
     if (r <= 1.0) return 2.0 * std::asin(r);
     return 2.0 * kPi - 2.0 * std::asin(std::max(0.0, 2.0 - r));
 }
-double mirrorRadius(double theta) { return std::sin(0.5 * theta); }
+double mirrorRadius(double theta) {
+    return std::sin(0.5 * theta);
+}
 // dOmega_R = 4 cos(theta_N) dOmega_N and dA = cos(theta_N) dOmega_N: constant 4.
-double mirrorDensity(double) { return 4.0; }
+double mirrorDensity(double) {
+    return 4.0;
+}
 
 class MirrorBall final : public DiscLayout {
-public:
+  public:
     explicit MirrorBall(const LayoutSpec& s)
         : DiscLayout(s, {mirrorTheta, mirrorRadius, mirrorDensity}) {}
     bool singularRim() const override { return true; }  // dtheta/dr = 2/sqrt(1 - r^2)

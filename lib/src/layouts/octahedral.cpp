@@ -18,7 +18,7 @@ Vec3 octahedronPoint(double u, double v) {
 }
 
 class Octahedral final : public Layout {
-public:
+  public:
     explicit Octahedral(const LayoutSpec& s)
         : Layout(s), cache_(s.width, [this](int i, int j) { return computeTexel(i, j); }) {
         requireSquare(s);
@@ -29,7 +29,7 @@ public:
 
     bool texelPartial(int, int) const override { return false; }
 
-protected:
+  protected:
     double toUV(double x) const { return 2.0 * x / n_ - 1.0; }
 
     bool localInside(Vec2 p) const override {
@@ -63,7 +63,7 @@ protected:
         return k * k / (l * l * l);
     }
 
-private:
+  private:
     // Exact: the texel square is cut along u = 0, v = 0 and |u| + |v| = 1 into pieces that
     // each lie in one facet; a facet's straight edges project to great-circle arcs, so each
     // piece is a spherical polygon.
@@ -72,8 +72,10 @@ private:
         double total = 0;
         for (int sx = -1; sx <= 1; sx += 2)
             for (int sy = -1; sy <= 1; sy += 2) {
-                const double a0 = sx > 0 ? std::max(u0, 0.0) : u0, a1 = sx > 0 ? u1 : std::min(u1, 0.0);
-                const double b0 = sy > 0 ? std::max(v0, 0.0) : v0, b1 = sy > 0 ? v1 : std::min(v1, 0.0);
+                const double a0 = sx > 0 ? std::max(u0, 0.0) : u0,
+                             a1 = sx > 0 ? u1 : std::min(u1, 0.0);
+                const double b0 = sy > 0 ? std::max(v0, 0.0) : v0,
+                             b1 = sy > 0 ? v1 : std::min(v1, 0.0);
                 if (a1 <= a0 || b1 <= b0) continue;
                 Polygon2 quad{{{a0, b0}, {a1, b0}, {a1, b1}, {a0, b1}}};
                 for (int side = 0; side < 2; ++side) {
@@ -85,9 +87,10 @@ private:
                     // fold are placed consistently.
                     std::vector<Vec3> s;
                     for (const Vec2& q : piece.pts) {
-                        Vec3 o = side == 0 ? Vec3{q.x, q.y, 1.0 - std::abs(q.x) - std::abs(q.y)}
-                                           : Vec3{sx * (1.0 - std::abs(q.y)), sy * (1.0 - std::abs(q.x)),
-                                                  1.0 - std::abs(q.x) - std::abs(q.y)};
+                        Vec3 o = side == 0
+                                     ? Vec3{q.x, q.y, 1.0 - std::abs(q.x) - std::abs(q.y)}
+                                     : Vec3{sx * (1.0 - std::abs(q.y)), sy * (1.0 - std::abs(q.x)),
+                                            1.0 - std::abs(q.x) - std::abs(q.y)};
                         s.push_back(normalize(o));
                     }
                     total += sphericalPolygonArea(s.data(), static_cast<int>(s.size()));

@@ -14,14 +14,20 @@
 namespace envmap::detail {
 namespace {
 
-double paraTheta(double r) { return 2.0 * std::atan(r); }
-double paraRadius(double theta) { return std::tan(0.5 * theta); }
+double paraTheta(double r) {
+    return 2.0 * std::atan(r);
+}
+double paraRadius(double theta) {
+    return std::tan(0.5 * theta);
+}
 // d = (2a, 2b, 1 - r^2)/(1 + r^2): dOmega = 4 / (1 + r^2)^2 da db.
-double paraDensity(double r2) { return 4.0 / ((1.0 + r2) * (1.0 + r2)); }
+double paraDensity(double r2) {
+    return 4.0 / ((1.0 + r2) * (1.0 + r2));
+}
 constexpr AzimuthalMap kPara{paraTheta, paraRadius, paraDensity};
 
 class Paraboloid final : public Layout {
-public:
+  public:
     explicit Paraboloid(const LayoutSpec& s)
         : Layout(s), cache_(s.height, [this](int i, int j) { return computeTexel(i, j); }) {
         n_ = s.height;
@@ -52,7 +58,7 @@ public:
         return {c * n_ + 0.5 * (k * a + 1.0) * n_, 0.5 * (1.0 - k * b) * n_};
     }
 
-protected:
+  protected:
     double toA(double x, int c) const { return 2.0 * (x - c * n_) / n_ - 1.0; }
     double toB(double y) const { return 1.0 - 2.0 * y / n_; }
 
@@ -85,7 +91,7 @@ protected:
         return r2 <= 1.0 ? k * k * paraDensity(r2) : 0.0;
     }
 
-private:
+  private:
     double computeTexel(int i, int j) const {
         return azimuthalRectSolidAngle(kPara, toA(i, 0), toA(i + 1, 0), toB(j + 1), toB(j));
     }
