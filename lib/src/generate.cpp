@@ -25,11 +25,11 @@ void basis(Vec3 n, Vec3* t, Vec3* b) {
 Image rasterize(const Environment& env, const Layout& layout, int s, int threads) {
     const int nc = env.channels;
     Image img(layout.width(), layout.height(), nc);
-    std::vector<double> omegaRows(static_cast<size_t>(layout.width()) * layout.height());
     parallelFor(img.height, threads, [&](int j) {
         std::vector<float> v(nc);
         std::vector<double> acc(nc);
-        layout.rowSolidAngles(j, &omegaRows[static_cast<size_t>(j) * img.width]);
+        std::vector<double> omega(img.width);
+        layout.rowSolidAngles(j, omega.data());
         for (int i = 0; i < img.width; ++i) {
             // Rim texels that overlap the valid region only by a sliver get a finer grid.
             for (int ss : {s, 4 * s}) {
@@ -51,7 +51,7 @@ Image rasterize(const Environment& env, const Layout& layout, int s, int threads
                     for (int c = 0; c < nc; ++c) o[c] = static_cast<float>(acc[c] / wsum);
                     break;
                 }
-                if (!(omegaRows[static_cast<size_t>(j) * img.width + i] > 0)) break;
+                if (!(omega[i] > 0)) break;
                 if (ss > s) {  // a sliver no sample hit: its nearest valid point
                     Vec3 d;
                     if (layout.direction(layout.nearestValid({i + 0.5, j + 0.5}), &d)) {
@@ -77,7 +77,7 @@ Image rasterize(const Environment& env, const Layout& layout, int s, int threads
             const Vec2 p = layout.position(d);
             const int i = std::clamp(static_cast<int>(p.x), 0, img.width - 1);
             const int j = std::clamp(static_cast<int>(p.y), 0, img.height - 1);
-            const double om = omegaRows[static_cast<size_t>(j) * img.width + i];
+            const double om = layout.texelSolidAngle(i, j);
             if (!(om > 0)) continue;
             float* o = img.at(i, j);
             for (int c = 0; c < nc && c < 3; ++c)

@@ -377,3 +377,44 @@ TEST(Cli, OpenEXRFuzzCasesFailCleanly) {
     }
     EXPECT_GT(n, 0);
 }
+
+TEST(Cli, RealMapThroughEveryLayoutAndBack) {
+    REQUIRE_SHARED()
+    const std::string src = sharedPath("maps/openexr-images/KernerEnvLatLong.exr");
+    LayoutSpec ls;
+    ls.kind = LayoutKind::LatLong, ls.width = 1024, ls.height = 512,
+    ls.convention = Convention::OpenEXR;
+    auto L = makeLayout(ls);
+    const Image orig = readImage(src);
+    const auto fo = computeFlux(orig, *L);
+    const char* targets[] = {"to-cube --arrangement hcross",
+                             "to-cube --arrangement vcross",
+                             "to-cube --arrangement 3x2",
+                             "to-cube --arrangement exr --convention openexr",
+                             "to-angular",
+                             "to-mirrorball",
+                             "to-paraboloid",
+                             "to-octahedral",
+                             "to-octahedral --equal-area",
+                             "to-latlong --convention zup"};
+    for (const char* t : targets) {
+        WorkDir w;
+        const std::string cmd(t),
+            sub = cmd.substr(0, cmd.find(' ')),
+            opts = cmd.find(' ') == std::string::npos ? "" : cmd.substr(cmd.find(' '));
+        CliRun r = run(sub + " " + src + " " + w / "mid.exr" + opts + " --format float");
+        ASSERT_EQ(r.code, 0) << t << ": " << r.err;
+        r = run("to-latlong " + w / "mid.exr " +
+                w / "back.exr --convention openexr --width 1024 --format float");
+        ASSERT_EQ(r.code, 0) << t << ": " << r.err;
+        const Image back = readImage(w / "back.exr");
+        const double e = toneRmse(back, orig, *L);
+        const auto fb = computeFlux(back, *L);
+        std::printf("[e2e] KernerEnv via %-46s tone-mapped RMSE %.4f, flux ratio %.5f\n", t, e,
+                    fb[0] / fo[0]);
+        // The mirror ball keeps the back hemisphere in a thin rim: its round trip is the
+        // lossiest by far, by construction of the layout.
+        EXPECT_LT(e, std::string(t) == "to-mirrorball" ? 0.03 : 0.02) << t;
+        EXPECT_NEAR(fb[0] / fo[0], 1.0, 0.01) << t;
+    }
+}
