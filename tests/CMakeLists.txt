@@ -22,12 +22,16 @@ foreach(src IN LISTS unit_tests)
 endforeach()
 
 # End-to-end: the real CLI on real files.
-add_executable(test_cli e2e/test_cli.cpp unit/test_support.cpp)
-target_link_libraries(test_cli PRIVATE envmap::envmap GTest::gtest_main)
-target_include_directories(test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-target_compile_definitions(test_cli PRIVATE
-  ENVMAP_SHARED_DIR="${ENVMAP_SHARED_DIR}"
-  ENVMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  ENVMAP_EXE="$<TARGET_FILE:envmap>")
-add_dependencies(test_cli envmap)
-gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+function(envmap_e2e_test name)
+  add_executable(${name} e2e/${name}.cpp e2e/cli_support.cpp unit/test_support.cpp)
+  target_link_libraries(${name} PRIVATE envmap::envmap GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
+  target_compile_definitions(${name} PRIVATE
+    ENVMAP_SHARED_DIR="${ENVMAP_SHARED_DIR}"
+    ENVMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    ENVMAP_EXE="$<TARGET_FILE:envmap>")
+  add_dependencies(${name} envmap)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+envmap_e2e_test(test_cli)
+envmap_e2e_test(test_hostile)

@@ -1,6 +1,7 @@
 #include <OpenImageIO/imageio.h>
 #include <envmap/error.h>
 #include <envmap/image_io.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -88,6 +89,33 @@ std::string oneLine(std::string s) {
     while (!s.empty() && s.back() == ' ') s.pop_back();
     return s.empty() ? std::string("unknown error") : s;
 }
+
+// Some codecs behind OpenImageIO (libpng's default error handler) print their own messages
+// on stderr before reporting failure; envmap's contract is one line per error, with the
+// file name, so library chatter is silenced while a file is decoded. Decoding happens on
+// the calling thread before any worker starts, and the descriptor is restored after.
+class QuietStderr {
+  public:
+    QuietStderr() {
+        std::fflush(stderr);
+        saved_ = ::dup(2);
+        const int devnull = ::open("/dev/null", O_WRONLY);
+        if (saved_ >= 0 && devnull >= 0) ::dup2(devnull, 2);
+        if (devnull >= 0) ::close(devnull);
+    }
+    ~QuietStderr() {
+        std::fflush(stderr);
+        if (saved_ >= 0) {
+            ::dup2(saved_, 2);
+            ::close(saved_);
+        }
+    }
+    QuietStderr(const QuietStderr&) = delete;
+    QuietStderr& operator=(const QuietStderr&) = delete;
+
+  private:
+    int saved_ = -1;
+};
 
 std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
     std::error_code ec;
@@ -260,6 +288,7 @@ void discard(const std::string& tmp, int slot) {
 }  // namespace
 
 FileInfo readFileInfo(const std::string& path) {
+    QuietStderr quiet;
     auto in = openInput(path);
     FileInfo fi = infoFromSpec(*in, in->spec());
     int levels = 1;
@@ -269,6 +298,7 @@ FileInfo readFileInfo(const std::string& path) {
 }
 
 Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info) {
+    QuietStderr quiet;
     auto in = openInput(path);
     const OIIO::ImageSpec spec = in->spec();
     const size_t budget = opt.maxBytes ? opt.maxBytes : defaultMemoryBudget();
@@ -287,6 +317,18 @@ Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info)
                         std::to_string(static_cast<long long>(bytes / (1 << 20))) +
                         " MiB as float, over the memory budget of " + std::to_string(budget >> 20) +
                         " MiB (--max-memory)");
+    // The decoder allocates a whole tile at a time: a forged tile size (a 64x64 image with
+    // 69094x4616 tiles, found by fuzzing) would make it allocate gigabytes.
+    if (spec.tile_width > 0) {
+        const double tileBytes = double(spec.tile_width) * std::max(1, spec.tile_height) *
+                                 std::max(1, spec.tile_depth) * spec.nchannels * sizeof(float);
+        if (tileBytes > std::max(bytes, double(64 << 20)))
+            throw Error(ErrorKind::Input,
+                        path + ": corrupt header: " + std::to_string(spec.tile_width) + "x" +
+                            std::to_string(spec.tile_height) + " tiles for a " +
+                            std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                            " image");
+    }
     Image img(spec.width, spec.height, spec.nchannels);
     for (int c = 0; c < spec.nchannels && c < static_cast<int>(spec.channelnames.size()); ++c)
         if (!spec.channelnames[c].empty()) img.channelNames[c] = spec.channelnames[c];

@@ -95,8 +95,13 @@ void Pyramid::bilinear(int k, Vec3 d, float* out) const {
         const float* t10 = t00 + nc;
         const float* t01 = img.at(i0, j0 + 1);
         const float* t11 = t01 + nc;
-        for (int c = 0; c < nc; ++c)
-            out[c] = w[0] * t00[c] + w[1] * t10[c] + w[2] * t01[c] + w[3] * t11[c];
+        if (nc == 3) {  // the common case, unrolled
+            out[0] = w[0] * t00[0] + w[1] * t10[0] + w[2] * t01[0] + w[3] * t11[0];
+            out[1] = w[0] * t00[1] + w[1] * t10[1] + w[2] * t01[1] + w[3] * t11[1];
+            out[2] = w[0] * t00[2] + w[1] * t10[2] + w[2] * t01[2] + w[3] * t11[2];
+            return;
+        }
+        for (int c = 0; c < nc; ++c) out[c] = w[0] * t00[c] + w[1] * t10[c] + w[2] * t01[c] + w[3] * t11[c];
         return;
     }
     const int chart = L.chart(p);

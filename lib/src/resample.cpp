@@ -137,14 +137,15 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
             // longer side, than the output texel along its shorter side. This keeps the
             // level sensible where the source's pixel-space footprint is meaningless (the
             // -Z rim of an angular map, a lat-long pole): there the taps do the work.
-            const double srcExtent = std::max(length(js.dx), length(js.dy));
-            const double outExtent = std::min(length(chords.dx), length(chords.dy));
-            int dirLevel = maxLevel;
-            if (srcExtent > 0 && outExtent > 0)
-                dirLevel =
-                    std::clamp(std::ilogb(std::min(outExtent / srcExtent, 1e30)), 0, maxLevel);
-            level = std::min(level, dirLevel);
-            while (lmax / std::ldexp(1.0, level) > cap && level < dirLevel) ++level;
+            if (level > 0 || lmax > cap) {  // only then can the bound bite
+                const double srcExtent = std::max(length(js.dx), length(js.dy));
+                const double outExtent = std::min(length(chords.dx), length(chords.dy));
+                int dirLevel = maxLevel;
+                if (srcExtent > 0 && outExtent > 0)
+                    dirLevel = std::clamp(std::ilogb(std::min(outExtent / srcExtent, 1e30)), 0, maxLevel);
+                level = std::min(level, dirLevel);
+                while (lmax / std::ldexp(1.0, level) > cap && level < dirLevel) ++level;
+            }
             level = std::clamp(level, 0, maxLevel);
             const double scale = std::ldexp(1.0, level);
             const int n = std::clamp(

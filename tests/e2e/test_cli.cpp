@@ -13,123 +13,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_support.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
 using namespace envmap;
 using envmap::test::sharedPath;
-
-namespace {
-
-struct CliRun {
-    int code = -1;
-    bool signalled = false;
-    std::string out, err;
-    double seconds = 0;
-};
-
-std::string quote(const std::string& s) {
-    return "'" + s + "'";
-}
-
-CliRun run(const std::string& args) {
-    static int n = 0;
-    const fs::path errFile =
-        fs::temp_directory_path() /
-        ("envmap-cli-err-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    const std::string cmd =
-        std::string(ENVMAP_EXE) + " " + args + " 2>" + quote(errFile.string()) + " </dev/null";
-    CliRun r;
-    auto t0 = std::chrono::steady_clock::now();
-    FILE* p = popen(cmd.c_str(), "r");
-    char buf[4096];
-    size_t k;
-    while ((k = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, k);
-    const int st = pclose(p);
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    r.signalled = WIFSIGNALED(st);
-    r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    std::ifstream e(errFile);
-    std::stringstream ss;
-    ss << e.rdbuf();
-    r.err = ss.str();
-    fs::remove(errFile);
-    return r;
-}
-
-struct WorkDir {
-    fs::path path;
-    WorkDir() {
-        static int c = 0;
-        path = fs::temp_directory_path() /
-               ("envmap-e2e-" + std::to_string(::getpid()) + "-" + std::to_string(c++));
-        fs::create_directories(path);
-    }
-    ~WorkDir() {
-        std::error_code ec;
-        fs::permissions(path, fs::perms::owner_all, ec);
-        fs::remove_all(path, ec);
-    }
-    std::string operator/(const std::string& n) const { return (path / n).string(); }
-    std::vector<std::string> files() const {
-        std::vector<std::string> v;
-        for (auto& e : fs::directory_iterator(path)) v.push_back(e.path().filename().string());
-        return v;
-    }
-};
-
-std::string sample(const std::string& n) {
-    return std::string(ENVMAP_SOURCE_DIR) + "/sample_maps/" + n;
-}
-
-// Solid-angle-weighted relative RMSE of a against b (same layout), over RGB.
-double relRmse(const Image& a, const Image& b, const Layout& L,
-               const std::vector<bool>* mask = nullptr) {
-    double num = 0, den = 0;
-    std::vector<double> om(L.width());
-    for (int j = 0; j < L.height(); ++j) {
-        L.rowSolidAngles(j, om.data());
-        for (int i = 0; i < L.width(); ++i) {
-            if (mask && !(*mask)[size_t(j) * L.width() + i]) continue;
-            for (int c = 0; c < 3; ++c) {
-                const double d = a.at(i, j)[c] - b.at(i, j)[c];
-                if (!std::isfinite(d)) continue;
-                num += om[i] * d * d;
-                den += om[i] * double(b.at(i, j)[c]) * b.at(i, j)[c];
-            }
-        }
-    }
-    return std::sqrt(num / den);
-}
-
-// Real maps hold suns and lamps thousands of times brighter than the rest, whose squared
-// errors would swamp any plain RMSE: compare pictures after the Reinhard curve x/(1+x),
-// solid-angle weighted (absolute, on a 0..1 scale), and check energy separately by flux.
-double toneRmse(const Image& a, const Image& b, const Layout& L,
-                const std::vector<bool>* mask = nullptr) {
-    double num = 0, den = 0;
-    std::vector<double> om(L.width());
-    for (int j = 0; j < L.height(); ++j) {
-        L.rowSolidAngles(j, om.data());
-        for (int i = 0; i < L.width(); ++i) {
-            if (mask && !(*mask)[size_t(j) * L.width() + i]) continue;
-            for (int c = 0; c < 3; ++c) {
-                const double x = std::max(0.0f, a.at(i, j)[c]), y = std::max(0.0f, b.at(i, j)[c]);
-                const double d = x / (1 + x) - y / (1 + y);
-                if (!std::isfinite(d)) continue;
-                num += om[i] * d * d;
-                den += om[i];
-            }
-        }
-    }
-    return std::sqrt(num / den);
-}
-
-#define REQUIRE_SHARED()             \
-    if (!envmap::test::haveShared()) \
-        GTEST_SKIP() << "../shared/maps is absent: skipping real-file test";
-
-}  // namespace
+using namespace envmap::e2e;
 
 TEST(Cli, QuickStartConvertsTheSampleProbeToACube) {
     WorkDir w;
@@ -354,28 +244,6 @@ TEST(Cli, BadInputGivesOneLineErrorsAndLeavesNothing) {
         EXPECT_NE(r.code, 0);
         EXPECT_TRUE(fs::is_empty(w / "ro"));
     }
-}
-
-TEST(Cli, OpenEXRFuzzCasesFailCleanly) {
-    const fs::path dir = fs::path(ENVMAP_SHARED_DIR) / "bad-input/openexr-fuzz";
-    if (!fs::exists(dir)) GTEST_SKIP() << "../shared/bad-input is absent";
-    int n = 0;
-    for (const auto& e : fs::directory_iterator(dir)) {
-        WorkDir w;
-        const std::string f = e.path().string();
-        for (const std::string& cmd :
-             {"info " + quote(f), "to-cube " + quote(f) + " " + w / "o.exr --size 8",
-              "to-latlong " + quote(f) + " " + w / "o.exr --width 16 --from latlong"}) {
-            CliRun r = run(cmd);
-            EXPECT_FALSE(r.signalled) << cmd;
-            EXPECT_EQ(r.code, 1) << cmd << ": " << r.err;
-            EXPECT_EQ(r.err.rfind("envmap: ", 0), 0u) << r.err;
-            EXPECT_LT(r.seconds, 20.0) << cmd;
-            EXPECT_TRUE(w.files().empty()) << cmd;
-        }
-        ++n;
-    }
-    EXPECT_GT(n, 0);
 }
 
 TEST(Cli, RealMapThroughEveryLayoutAndBack) {

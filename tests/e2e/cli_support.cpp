@@ -1,0 +1,105 @@
+#include "cli_support.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace envmap::e2e {
+
+std::string quote(const std::string& s) {
+    return "'" + s + "'";
+}
+
+CliRun run(const std::string& args) {
+    static int n = 0;
+    const fs::path errFile =
+        fs::temp_directory_path() /
+        ("envmap-cli-err-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
+    const std::string cmd =
+        std::string(ENVMAP_EXE) + " " + args + " 2>" + quote(errFile.string()) + " </dev/null";
+    CliRun r;
+    auto t0 = std::chrono::steady_clock::now();
+    FILE* p = popen(cmd.c_str(), "r");
+    char buf[4096];
+    size_t k;
+    while ((k = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, k);
+    const int st = pclose(p);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.signalled = WIFSIGNALED(st);
+    r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    std::ifstream e(errFile);
+    std::stringstream ss;
+    ss << e.rdbuf();
+    r.err = ss.str();
+    fs::remove(errFile);
+    return r;
+}
+
+WorkDir::WorkDir() {
+    static int c = 0;
+    path = fs::temp_directory_path() /
+           ("envmap-e2e-" + std::to_string(::getpid()) + "-" + std::to_string(c++));
+    fs::create_directories(path);
+}
+
+WorkDir::~WorkDir() {
+    std::error_code ec;
+    fs::permissions(path, fs::perms::owner_all, ec);
+    fs::remove_all(path, ec);
+}
+
+std::vector<std::string> WorkDir::files() const {
+    std::vector<std::string> v;
+    for (auto& e : fs::directory_iterator(path)) v.push_back(e.path().filename().string());
+    return v;
+}
+
+std::string sample(const std::string& n) {
+    return std::string(ENVMAP_SOURCE_DIR) + "/sample_maps/" + n;
+}
+
+double relRmse(const Image& a, const Image& b, const Layout& L, const std::vector<bool>* mask) {
+    double num = 0, den = 0;
+    std::vector<double> om(L.width());
+    for (int j = 0; j < L.height(); ++j) {
+        L.rowSolidAngles(j, om.data());
+        for (int i = 0; i < L.width(); ++i) {
+            if (mask && !(*mask)[size_t(j) * L.width() + i]) continue;
+            for (int c = 0; c < 3; ++c) {
+                const double d = a.at(i, j)[c] - b.at(i, j)[c];
+                if (!std::isfinite(d)) continue;
+                num += om[i] * d * d;
+                den += om[i] * double(b.at(i, j)[c]) * b.at(i, j)[c];
+            }
+        }
+    }
+    return std::sqrt(num / den);
+}
+
+double toneRmse(const Image& a, const Image& b, const Layout& L, const std::vector<bool>* mask) {
+    double num = 0, den = 0;
+    std::vector<double> om(L.width());
+    for (int j = 0; j < L.height(); ++j) {
+        L.rowSolidAngles(j, om.data());
+        for (int i = 0; i < L.width(); ++i) {
+            if (mask && !(*mask)[size_t(j) * L.width() + i]) continue;
+            for (int c = 0; c < 3; ++c) {
+                const double x = std::max(0.0f, a.at(i, j)[c]), y = std::max(0.0f, b.at(i, j)[c]);
+                const double d = x / (1 + x) - y / (1 + y);
+                if (!std::isfinite(d)) continue;
+                num += om[i] * d * d;
+                den += om[i];
+            }
+        }
+    }
+    return std::sqrt(num / den);
+}
+
+}  // namespace envmap::e2e

@@ -1,0 +1,47 @@
+// Helpers of the end-to-end tests: run the real envmap executable, scratch folders, and
+// image comparisons.
+#pragma once
+
+#include <envmap/image.h>
+#include <envmap/layout.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace envmap::e2e {
+
+struct CliRun {
+    int code = -1;  // exit status, -1 when killed by a signal
+    bool signalled = false;
+    std::string out, err;
+    double seconds = 0;
+};
+
+std::string quote(const std::string& s);
+// Runs `envmap ARGS` with no standard input, capturing stdout and stderr.
+CliRun run(const std::string& args);
+std::string sample(const std::string& name);  // a file in sample_maps/
+
+struct WorkDir {
+    std::filesystem::path path;
+    WorkDir();
+    ~WorkDir();
+    std::string operator/(const std::string& n) const { return (path / n).string(); }
+    std::vector<std::string> files() const;
+};
+
+// Solid-angle-weighted relative RMSE of a against b (same layout, RGB).
+double relRmse(const Image& a, const Image& b, const Layout& L,
+               const std::vector<bool>* mask = nullptr);
+// Real maps hold suns and lamps thousands of times brighter than the rest, whose squared
+// errors would swamp any plain RMSE: compare pictures after the Reinhard curve x/(1+x),
+// solid-angle weighted (absolute, on a 0..1 scale), and check energy separately by flux.
+double toneRmse(const Image& a, const Image& b, const Layout& L,
+                const std::vector<bool>* mask = nullptr);
+
+}  // namespace envmap::e2e
+
+#define REQUIRE_SHARED()             \
+    if (!envmap::test::haveShared()) \
+        GTEST_SKIP() << "../shared/maps is absent: skipping real-file test";
