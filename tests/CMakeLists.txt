@@ -31,7 +31,11 @@ function(envmap_e2e_test name)
     ENVMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     ENVMAP_EXE="$<TARGET_FILE:envmap>")
   add_dependencies(${name} envmap)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(ENVMAP_SANITIZE)
+    # sanitized binaries run several times slower: scale the time bounds of the tests
+    target_compile_definitions(${name} PRIVATE ENVMAP_TIME_SCALE=6)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 envmap_e2e_test(test_cli)
 envmap_e2e_test(test_hostile)

@@ -18,6 +18,12 @@ struct CliRun {
     double seconds = 0;
 };
 
+#ifndef ENVMAP_TIME_SCALE
+#define ENVMAP_TIME_SCALE 1
+#endif
+// A time bound for one CLI run, scaled for sanitizer builds.
+inline double timeBound(double seconds) { return seconds * ENVMAP_TIME_SCALE; }
+
 std::string quote(const std::string& s);
 // Runs `envmap ARGS` with no standard input, capturing stdout and stderr.
 CliRun run(const std::string& args);

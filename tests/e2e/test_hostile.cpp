@@ -31,7 +31,7 @@ const char* kTargets[] = {"to-cube",       "to-latlong",    "to-angular",
 // nothing written).
 void expectCleanOutcome(const CliRun& r, const WorkDir& w, const std::string& what, bool writes) {
     ASSERT_FALSE(r.signalled) << what << " crashed: " << r.err;
-    EXPECT_LT(r.seconds, 15.0) << what;
+    EXPECT_LT(r.seconds, timeBound(15.0)) << what;
     if (r.code == 0) {
         if (writes) {
             EXPECT_TRUE(fs::exists(w / "out.exr")) << what;
@@ -91,7 +91,7 @@ TEST(Hostile, FuzzingRegressionsFailCleanly) {
             CliRun r = run(cmd);
             expectCleanOutcome(r, w, cmd, writes);
             EXPECT_EQ(r.code, 1) << cmd;
-            EXPECT_LT(r.seconds, 5.0) << cmd;
+            EXPECT_LT(r.seconds, timeBound(5.0)) << cmd;
         }
         ++n;
     }
