@@ -34,6 +34,35 @@ double darkOutsideFraction(const Image& img, int x0, int n) {
     return double(dark) / outside.size();
 }
 
+// Completes a cube spec's arrangement from the aspect ratio (unless given) and checks that
+// the size fits the layout; throws Error(Input) naming the file otherwise.
+void fitLayout(LayoutSpec& s, bool arrangementGiven, const std::string& path) {
+    const int w = s.width, h = s.height;
+    const std::string size = std::to_string(w) + "x" + std::to_string(h);
+    if (s.kind == LayoutKind::Cube && !arrangementGiven) {
+        if (w * 3 == h * 4)
+            s.arrangement = CubeArrangement::HCross;
+        else if (w * 4 == h * 3)
+            s.arrangement = CubeArrangement::VCross;
+        else if (w == 6 * h)
+            s.arrangement = CubeArrangement::HStrip;
+        else if (h == 6 * w)
+            s.arrangement = s.convention == Convention::OpenEXR ? CubeArrangement::OpenEXR
+                                                                : CubeArrangement::VStrip;
+        else if (w * 2 == h * 3)
+            s.arrangement = CubeArrangement::Grid3x2;
+        else
+            throw Error(ErrorKind::Input,
+                        path + ": " + size + " is no cube arrangement (4:3, 3:4, 6:1, 1:6, 3:2)");
+    }
+    try {
+        makeLayout(s);
+    } catch (const Error& e) {
+        throw Error(ErrorKind::Input,
+                    path + ": " + size + " does not fit " + layoutName(s.kind) + ": " + e.what());
+    }
+}
+
 std::string sizeText(const Image& img) {
     return std::to_string(img.width) + "x" + std::to_string(img.height);
 }
@@ -102,30 +131,8 @@ Detection detectLayout(const Image& img, const std::string& path, const LayoutHi
     }
     s.kind = *kind;
     s.convention = conv.value_or(Convention::GL);
-    if (s.kind == LayoutKind::Cube) {
-        if (arr) {
-            s.arrangement = *arr;
-        } else if (w * 3 == h * 4)
-            s.arrangement = CubeArrangement::HCross;
-        else if (w * 4 == h * 3)
-            s.arrangement = CubeArrangement::VCross;
-        else if (w == 6 * h)
-            s.arrangement = CubeArrangement::HStrip;
-        else if (h == 6 * w)
-            s.arrangement = s.convention == Convention::OpenEXR ? CubeArrangement::OpenEXR
-                                                                : CubeArrangement::VStrip;
-        else if (w * 2 == h * 3)
-            s.arrangement = CubeArrangement::Grid3x2;
-        else
-            throw Error(ErrorKind::Input, path + ": " + sizeText(img) +
-                                              " is no cube arrangement (4:3, 3:4, 6:1, 1:6, 3:2)");
-    }
-    try {
-        makeLayout(s);
-    } catch (const Error& e) {
-        throw Error(ErrorKind::Input, path + ": " + sizeText(img) + " does not fit " +
-                                          layoutName(s.kind) + ": " + e.what());
-    }
+    s.arrangement = arr.value_or(CubeArrangement::HCross);
+    fitLayout(s, arr.has_value(), path);
     det.reason = reason;
     return det;
 }
@@ -136,30 +143,8 @@ void checkLayoutShape(int w, int h, const std::string& path, const LayoutHints& 
         LayoutSpec s;
         s.kind = *hints.kind, s.width = w, s.height = h;
         s.convention = hints.convention.value_or(Convention::GL);
-        if (s.kind == LayoutKind::Cube) {
-            if (hints.arrangement)
-                s.arrangement = *hints.arrangement;
-            else if (w * 3 == h * 4)
-                s.arrangement = CubeArrangement::HCross;
-            else if (w * 4 == h * 3)
-                s.arrangement = CubeArrangement::VCross;
-            else if (w == 6 * h)
-                s.arrangement = CubeArrangement::HStrip;
-            else if (h == 6 * w)
-                s.arrangement = CubeArrangement::VStrip;
-            else if (w * 2 == h * 3)
-                s.arrangement = CubeArrangement::Grid3x2;
-            else
-                throw Error(
-                    ErrorKind::Input,
-                    path + ": " + size + " is no cube arrangement (4:3, 3:4, 6:1, 1:6, 3:2)");
-        }
-        try {
-            makeLayout(s);
-        } catch (const Error& e) {
-            throw Error(ErrorKind::Input, path + ": " + size + " does not fit " +
-                                              layoutName(s.kind) + ": " + e.what());
-        }
+        s.arrangement = hints.arrangement.value_or(CubeArrangement::HCross);
+        fitLayout(s, hints.arrangement.has_value(), path);
         return;
     }
     const bool known = w == 2 * h || w * 3 == h * 4 || w * 4 == h * 3 || w == 6 * h || h == 6 * w ||

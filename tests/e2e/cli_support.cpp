@@ -65,7 +65,11 @@ std::string sample(const std::string& n) {
     return std::string(ENVMAP_SOURCE_DIR) + "/sample_maps/" + n;
 }
 
-double relRmse(const Image& a, const Image& b, const Layout& L, const std::vector<bool>* mask) {
+namespace {
+// sqrt(sum Omega * err(a, b)^2 / sum Omega * norm(b)) over RGB of the (unmasked) texels.
+template <class Err, class Norm>
+double weightedRms(const Image& a, const Image& b, const Layout& L, const std::vector<bool>* mask,
+                   Err err, Norm norm) {
     double num = 0, den = 0;
     std::vector<double> om(L.width());
     for (int j = 0; j < L.height(); ++j) {
@@ -73,33 +77,27 @@ double relRmse(const Image& a, const Image& b, const Layout& L, const std::vecto
         for (int i = 0; i < L.width(); ++i) {
             if (mask && !(*mask)[size_t(j) * L.width() + i]) continue;
             for (int c = 0; c < 3; ++c) {
-                const double d = a.at(i, j)[c] - b.at(i, j)[c];
+                const double x = a.at(i, j)[c], y = b.at(i, j)[c], d = err(x, y);
                 if (!std::isfinite(d)) continue;
                 num += om[i] * d * d;
-                den += om[i] * double(b.at(i, j)[c]) * b.at(i, j)[c];
+                den += om[i] * norm(y);
             }
         }
     }
     return std::sqrt(num / den);
 }
+}  // namespace
+
+double relRmse(const Image& a, const Image& b, const Layout& L, const std::vector<bool>* mask) {
+    return weightedRms(
+        a, b, L, mask, [](double x, double y) { return x - y; }, [](double y) { return y * y; });
+}
 
 double toneRmse(const Image& a, const Image& b, const Layout& L, const std::vector<bool>* mask) {
-    double num = 0, den = 0;
-    std::vector<double> om(L.width());
-    for (int j = 0; j < L.height(); ++j) {
-        L.rowSolidAngles(j, om.data());
-        for (int i = 0; i < L.width(); ++i) {
-            if (mask && !(*mask)[size_t(j) * L.width() + i]) continue;
-            for (int c = 0; c < 3; ++c) {
-                const double x = std::max(0.0f, a.at(i, j)[c]), y = std::max(0.0f, b.at(i, j)[c]);
-                const double d = x / (1 + x) - y / (1 + y);
-                if (!std::isfinite(d)) continue;
-                num += om[i] * d * d;
-                den += om[i];
-            }
-        }
-    }
-    return std::sqrt(num / den);
+    auto tone = [](double v) { return std::max(0.0, v) / (1 + std::max(0.0, v)); };
+    return weightedRms(
+        a, b, L, mask, [&](double x, double y) { return tone(x) - tone(y); },
+        [](double) { return 1.0; });
 }
 
 }  // namespace envmap::e2e

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "factories.h"
-#include "octahedral_wrap.h"
+#include "octahedral_square.h"
 
 namespace envmap::detail {
 namespace {
@@ -38,12 +38,9 @@ Vec2 sphereToSquare(Vec3 d) {  // returns (u, v) in [-1, 1]^2
     return {std::copysign(u, d.x), std::copysign(v, d.y)};
 }
 
-class EqualAreaOctahedral final : public Layout {
+class EqualAreaOctahedral final : public OctahedralSquare {
   public:
-    explicit EqualAreaOctahedral(const LayoutSpec& s) : Layout(s) {
-        requireSquare(s);
-        n_ = s.width;
-    }
+    explicit EqualAreaOctahedral(const LayoutSpec& s) : OctahedralSquare(s) {}
 
     double texelSolidAngle(int, int) const override {
         return 4.0 * kPi / (static_cast<double>(n_) * n_);
@@ -52,34 +49,12 @@ class EqualAreaOctahedral final : public Layout {
         std::fill(out, out + n_, texelSolidAngle(0, 0));
     }
 
-    bool texelPartial(int, int) const override { return false; }
-
   protected:
-    double toUV(double x) const { return 2.0 * x / n_ - 1.0; }
-
-    bool localInside(Vec2 p) const override {
-        return p.x >= 0 && p.x <= n_ && p.y >= 0 && p.y <= n_;
-    }
-    bool localDirection(Vec2 p, Vec3* d) const override {
-        if (!localInside(p)) return false;
-        *d = squareToSphere(toUV(p.x), toUV(p.y));
-        return true;
-    }
-    Vec3 localExtended(Vec2 p, int) const override {
-        double u = toUV(p.x), v = toUV(p.y);
-        wrapOctahedralSquare(&u, &v);
-        return squareToSphere(u, v);
-    }
-    Vec2 localPosition(Vec3 d) const override {
-        const Vec2 uv = sphereToSquare(d);
-        return {0.5 * (uv.x + 1.0) * n_, 0.5 * (uv.y + 1.0) * n_};
-    }
+    Vec3 squareDirection(double u, double v) const override { return squareToSphere(u, v); }
+    Vec2 squarePosition(Vec3 d) const override { return sphereToSquare(d); }
     double localAreaElement(Vec2) const override {
         return 4.0 * kPi / (static_cast<double>(n_) * n_);
     }
-
-  private:
-    int n_ = 0;
 };
 
 }  // namespace

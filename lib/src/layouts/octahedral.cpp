@@ -5,7 +5,7 @@
 
 #include "../solid_angle.h"
 #include "factories.h"
-#include "octahedral_wrap.h"
+#include "octahedral_square.h"
 
 namespace envmap::detail {
 namespace {
@@ -17,35 +17,19 @@ Vec3 octahedronPoint(double u, double v) {
     return {std::copysign(1.0 - std::abs(v), u), std::copysign(1.0 - std::abs(u), v), z};
 }
 
-class Octahedral final : public Layout {
+class Octahedral final : public OctahedralSquare {
   public:
     explicit Octahedral(const LayoutSpec& s)
-        : Layout(s), cache_(s.width, [this](int i, int j) { return computeTexel(i, j); }) {
-        requireSquare(s);
-        n_ = s.width;
-    }
+        : OctahedralSquare(s),
+          cache_(s.width, [this](int i, int j) { return computeTexel(i, j); }) {}
 
     double texelSolidAngle(int i, int j) const override { return cache_.get(i, j); }
 
-    bool texelPartial(int, int) const override { return false; }
-
   protected:
-    double toUV(double x) const { return 2.0 * x / n_ - 1.0; }
-
-    bool localInside(Vec2 p) const override {
-        return p.x >= 0 && p.x <= n_ && p.y >= 0 && p.y <= n_;
-    }
-    bool localDirection(Vec2 p, Vec3* d) const override {
-        if (!localInside(p)) return false;
-        *d = normalize(octahedronPoint(toUV(p.x), toUV(p.y)));
-        return true;
-    }
-    Vec3 localExtended(Vec2 p, int) const override {
-        double u = toUV(p.x), v = toUV(p.y);
-        wrapOctahedralSquare(&u, &v);
+    Vec3 squareDirection(double u, double v) const override {
         return normalize(octahedronPoint(u, v));
     }
-    Vec2 localPosition(Vec3 d) const override {
+    Vec2 squarePosition(Vec3 d) const override {
         const double l1 = std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
         double u = d.x / l1, v = d.y / l1;
         if (d.z < 0) {
@@ -53,7 +37,7 @@ class Octahedral final : public Layout {
             const double fv = std::copysign(1.0 - std::abs(u), v);
             u = fu, v = fv;
         }
-        return {0.5 * (u + 1.0) * n_, 0.5 * (v + 1.0) * n_};
+        return {u, v};
     }
     // Central projection of a facet at distance 1/sqrt(3) whose parametrization scales
     // area by sqrt(3): dOmega = du dv / |q|^3 with q the octahedron point.
@@ -100,7 +84,6 @@ class Octahedral final : public Layout {
     }
 
     SymmetricTexelCache cache_;
-    int n_ = 0;
 };
 
 }  // namespace
