@@ -6,4 +6,4 @@ target_include_directories(envmap_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(envmap_lib
   PUBLIC Threads::Threads
-  PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR PkgConfig::OCIO nlohmann_json::nlohmann_json)
+  PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::OCIO nlohmann_json::nlohmann_json)

@@ -1,3 +1,4 @@
+#include <OpenEXR/openexr.h>
 #include <OpenImageIO/imageio.h>
 #include <envmap/error.h>
 #include <envmap/image_io.h>
@@ -117,10 +118,61 @@ class QuietStderr {
     int saved_ = -1;
 };
 
+extern "C" void quietExrError(exr_const_context_t, exr_result_t, const char*) {}
+
+// OpenEXR files are vetted with OpenEXR's own header parser (OpenEXRCore) before
+// OpenImageIO opens them: its tiled reader allocates a buffer for a whole tile up front,
+// so a forged tile size (found by fuzzing: 69094x4616 tiles in a 64x64 image) costs
+// gigabytes before any pixel is read.
+void vetOpenExrHeader(const std::string& path) {
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.error_handler_fn = quietExrError;
+    exr_context_t ctx = nullptr;
+    const exr_result_t rv = exr_start_read(&ctx, path.c_str(), &init);
+    if (rv != EXR_ERR_SUCCESS) {
+        if (ctx) exr_finish(&ctx);
+        throw Error(ErrorKind::Input,
+                    path + ": corrupt OpenEXR header: " + exr_get_default_error_message(rv));
+    }
+    std::string problem;
+    exr_storage_t storage;
+    exr_attr_box2i_t dw;
+    const exr_attr_chlist_t* channels = nullptr;
+    if (exr_get_storage(ctx, 0, &storage) == EXR_ERR_SUCCESS &&
+        (storage == EXR_STORAGE_TILED || storage == EXR_STORAGE_DEEP_TILED) &&
+        exr_get_data_window(ctx, 0, &dw) == EXR_ERR_SUCCESS &&
+        exr_get_channels(ctx, 0, &channels) == EXR_ERR_SUCCESS) {
+        uint32_t tx = 0, ty = 0;
+        exr_tile_level_mode_t lm;
+        exr_tile_round_mode_t rm;
+        if (exr_get_tile_descriptor(ctx, 0, &tx, &ty, &lm, &rm) == EXR_ERR_SUCCESS) {
+            const double w = double(dw.max.x) - dw.min.x + 1, h = double(dw.max.y) - dw.min.y + 1;
+            const double nc = channels ? std::max(1, channels->num_channels) : 1;
+            const double tileBytes = double(tx) * ty * nc * sizeof(float);
+            if (tileBytes > std::max(w * h * nc * sizeof(float), double(64 << 20)))
+                problem = std::to_string(tx) + "x" + std::to_string(ty) + " tiles for a " +
+                          std::to_string(static_cast<long long>(w)) + "x" +
+                          std::to_string(static_cast<long long>(h)) + " image";
+        }
+    }
+    exr_finish(&ctx);
+    if (!problem.empty()) throw Error(ErrorKind::Input, path + ": corrupt header: " + problem);
+}
+
+bool hasExrMagic(const std::string& path) {
+    unsigned char m[4] = {0, 0, 0, 0};
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return false;
+    const size_t n = std::fread(m, 1, 4, f);
+    std::fclose(f);
+    return n == 4 && m[0] == 0x76 && m[1] == 0x2f && m[2] == 0x31 && m[3] == 0x01;
+}
+
 std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error(ErrorKind::Input, path + ": no such file");
     if (fs::is_directory(path, ec)) throw Error(ErrorKind::Input, path + ": is a directory");
+    if (hasExrMagic(path)) vetOpenExrHeader(path);
     auto in = OIIO::ImageInput::open(path);
     if (!in)
         throw Error(ErrorKind::Input, path + ": cannot read image: " + oneLine(OIIO::geterror()));
