@@ -118,7 +118,12 @@ class QuietStderr {
     int saved_ = -1;
 };
 
-extern "C" void quietExrError(exr_const_context_t, exr_result_t, const char*) {}
+// The first problem OpenEXRCore reports while parsing a header (it reports some, such as an
+// attribute whose declared size exceeds the file, without failing the parse).
+thread_local std::string tExrProblem;
+extern "C" void quietExrError(exr_const_context_t, exr_result_t, const char* msg) {
+    if (tExrProblem.empty()) tExrProblem = msg ? msg : "unknown error";
+}
 
 // OpenEXR files are vetted with OpenEXR's own header parser (OpenEXRCore) before
 // OpenImageIO opens them: its tiled reader allocates a buffer for a whole tile up front,
@@ -127,12 +132,18 @@ extern "C" void quietExrError(exr_const_context_t, exr_result_t, const char*) {}
 void vetOpenExrHeader(const std::string& path) {
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.error_handler_fn = quietExrError;
+    // Strict parsing fails on what the C++ reader would trust and allocate (a 1.35 GB
+    // string attribute in a 615-byte file, found by fuzzing).
+    init.flags |= EXR_CONTEXT_FLAG_STRICT_HEADER;
     exr_context_t ctx = nullptr;
+    tExrProblem.clear();
     const exr_result_t rv = exr_start_read(&ctx, path.c_str(), &init);
-    if (rv != EXR_ERR_SUCCESS) {
+    if (rv != EXR_ERR_SUCCESS || !tExrProblem.empty()) {
         if (ctx) exr_finish(&ctx);
         throw Error(ErrorKind::Input,
-                    path + ": corrupt OpenEXR header: " + exr_get_default_error_message(rv));
+                    path + ": corrupt OpenEXR header: " +
+                        (tExrProblem.empty() ? std::string(exr_get_default_error_message(rv))
+                                             : tExrProblem));
     }
     std::string problem;
     exr_storage_t storage;
