@@ -1,6 +1,8 @@
 // Hostile input and hostile conditions: fuzzed, truncated and corrupted files through
 // `info` and every `to-X`; signals during a write; concurrent writers; a full disk. The
 // rule everywhere: a one-line error, exit code 1 or 2, no output and no temporary left.
+#include <envmap/convert.h>
+#include <envmap/error.h>
 #include <envmap/image_io.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -46,6 +48,31 @@ void expectCleanOutcome(const CliRun& r, const WorkDir& w, const std::string& wh
         EXPECT_EQ(f.find(".envmap-tmp-"), std::string::npos) << what << ": left " << f;
 }
 
+// convertFile() for every target layout: success with the output written, or
+// envmap::Error with nothing written.
+void expectEveryConversionClean(const std::string& input, const WorkDir& w,
+                                const std::string& what) {
+    for (LayoutKind k : allLayoutKinds()) {
+        ConvertOptions o;
+        o.input = input;
+        o.output = w / "lib.exr";
+        o.to = k;
+        o.size = 8;
+        o.write.overwrite = true;
+        try {
+            convertFile(o);
+            EXPECT_TRUE(fs::exists(o.output)) << what << " -> " << layoutName(k);
+        } catch (const Error& e) {
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << what;
+            EXPECT_FALSE(fs::exists(o.output))
+                << what << " -> " << layoutName(k) << ": " << e.what();
+        }
+        fs::remove(o.output);
+        for (const auto& f : w.files())
+            EXPECT_EQ(f.find(".envmap-tmp-"), std::string::npos) << what << ": left " << f;
+    }
+}
+
 std::string bytesOf(const std::string& path) {
     std::ifstream f(path, std::ios::binary);
     return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
@@ -81,6 +108,10 @@ TEST(Hostile, OpenEXRFuzzCasesFailCleanly) {
             EXPECT_EQ(r.code, 1) << f;
         }
         // every to-X over the set, two per file, with and without a forced layout
+        {
+            WorkDir w;
+            expectEveryConversionClean(e.path().string(), w, e.path().filename().string());
+        }
         for (int k = 0; k < 2; ++k) {
             WorkDir w;
             const std::string cmd = std::string(kTargets[(2 * n + k) % 6]) + " " + f + " " +
