@@ -170,23 +170,73 @@ void vetOpenExrHeader(const std::string& path) {
     if (!problem.empty()) throw Error(ErrorKind::Input, path + ": corrupt header: " + problem);
 }
 
-bool hasExrMagic(const std::string& path) {
-    unsigned char m[4] = {0, 0, 0, 0};
+// The OpenImageIO reader for a file, chosen by its first bytes. OpenImageIO's own open()
+// falls back to trying every plugin it has when the extension's reader fails, and some of
+// those (found by fuzzing) allocate gigabytes on a 575-byte file; envmap reads only the
+// formats it documents, recognised by content, so a mislabelled file still works.
+const char* readerFor(const std::string& path) {
+    unsigned char m[8] = {0};
     std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) return false;
-    const size_t n = std::fread(m, 1, 4, f);
+    if (!f) return nullptr;
+    const size_t n = std::fread(m, 1, sizeof m, f);
     std::fclose(f);
-    return n == 4 && m[0] == 0x76 && m[1] == 0x2f && m[2] == 0x31 && m[3] == 0x01;
+    if (n >= 4 && m[0] == 0x76 && m[1] == 0x2f && m[2] == 0x31 && m[3] == 0x01) return "openexr";
+    if (n >= 8 && m[0] == 0x89 && m[1] == 'P' && m[2] == 'N' && m[3] == 'G') return "png";
+    if (n >= 2 && m[0] == '#' && m[1] == '?') return "hdr";
+    if (n >= 2 && m[0] == 'P' && (m[1] == 'F' || m[1] == 'f')) return "pnm";
+    if (n >= 3 && m[0] == 0xFF && m[1] == 0xD8 && m[2] == 0xFF) return "jpeg";
+    if (n >= 4 && ((m[0] == 'I' && m[1] == 'I' && m[2] == 42 && m[3] == 0) ||
+                   (m[0] == 'M' && m[1] == 'M' && m[2] == 0 && m[3] == 42)))
+        return "tiff";
+    return nullptr;
+}
+
+// libpng allocates a chunk's declared length before reading it; a tEXt chunk declaring
+// 1.3 GB in a 575-byte file (found by fuzzing) cost 1.4 GB and 8 s. Chunk lengths are
+// checked against the file size first (PNG spec section 5.3: length, type, data, CRC).
+void vetPngChunks(const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return;
+    std::fseek(f, 0, SEEK_END);
+    const long size = std::ftell(f);
+    long pos = 8;
+    std::string problem;
+    unsigned char h[8];
+    while (pos + 8 <= size) {
+        std::fseek(f, pos, SEEK_SET);
+        if (std::fread(h, 1, 8, f) != 8) break;
+        const unsigned long len =
+            (unsigned long)h[0] << 24 | (unsigned long)h[1] << 16 | (unsigned long)h[2] << 8 | h[3];
+        const std::string type(reinterpret_cast<const char*>(h + 4), 4);
+        if (len > static_cast<unsigned long>(size - pos)) {
+            problem = "chunk " + type + " declares " + std::to_string(len) + " bytes in a " +
+                      std::to_string(size) + "-byte file";
+            break;
+        }
+        if (type == "IEND") break;
+        pos += 12 + static_cast<long>(len);
+    }
+    std::fclose(f);
+    if (!problem.empty()) throw Error(ErrorKind::Input, path + ": corrupt PNG: " + problem);
 }
 
 std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error(ErrorKind::Input, path + ": no such file");
     if (fs::is_directory(path, ec)) throw Error(ErrorKind::Input, path + ": is a directory");
-    if (hasExrMagic(path)) vetOpenExrHeader(path);
-    auto in = OIIO::ImageInput::open(path);
-    if (!in)
-        throw Error(ErrorKind::Input, path + ": cannot read image: " + oneLine(OIIO::geterror()));
+    const char* format = readerFor(path);
+    if (!format)
+        throw Error(
+            ErrorKind::Input,
+            path + ": not a format envmap reads (OpenEXR, Radiance HDR, PFM, TIFF, PNG, JPEG)");
+    if (std::string(format) == "openexr") vetOpenExrHeader(path);
+    if (std::string(format) == "png") vetPngChunks(path);
+    auto in = OIIO::ImageInput::create(format);
+    OIIO::ImageSpec spec;
+    if (!in || !in->open(path, spec)) {
+        const std::string why = in ? in->geterror() : OIIO::geterror();
+        throw Error(ErrorKind::Input, path + ": cannot read image: " + oneLine(why));
+    }
     return in;
 }
 
