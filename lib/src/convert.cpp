@@ -80,7 +80,8 @@ size_t handleNonFinite(Image& img, NanPolicy policy) {
                 }
         }
     if (policy == NanPolicy::Keep || bad == 0) return bad;
-    const Image before = img;
+    // Neighbour means read the texels as they were before any replacement.
+    const Image before = policy == NanPolicy::Neighbors ? img : Image();
     for (int j = 0; j < img.height; ++j)
         for (int i = 0; i < img.width; ++i) {
             if (!badTexel[size_t(j) * img.width + i]) continue;
@@ -120,8 +121,7 @@ Image readEnvironment(const std::string& path, const LayoutHints& hints, size_t 
         img = readParaboloidHalves(path, ro, info);
         h.kind = LayoutKind::Paraboloid;
     } else {
-        const FileInfo header = readFileInfo(path);
-        checkLayoutShape(header.width, header.height, path, h);
+        ro.checkSize = [&](int w, int hgt) { checkLayoutShape(w, hgt, path, h); };
         img = readImage(path, ro, info);
     }
     *det = detectLayout(img, path, h);

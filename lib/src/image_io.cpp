@@ -422,6 +422,7 @@ Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info)
     if (spec.nchannels > 64)
         throw Error(ErrorKind::Input, path + ": " + std::to_string(spec.nchannels) +
                                           " channels (at most 64 supported)");
+    if (opt.checkSize) opt.checkSize(spec.width, spec.height);
     const double bytes = double(spec.width) * spec.height * spec.nchannels * sizeof(float);
     if (bytes > double(budget))
         throw Error(ErrorKind::Input,

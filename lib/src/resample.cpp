@@ -116,7 +116,7 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
             double a, b;
             // Where the output's derivative diverges (the mirror ball's rim) a texel is far
             // larger than the derivative at its centre says: use chords across it.
-            const Vec2 mid{i + 0.5, j + 0.5};
+            const Vec2 mid{i + 0.5, j + 0.5};  // c may have moved to the valid part
             Jacobian chords;
             if (to.singularRim()) {
                 const int ch = to.chart(c);
@@ -142,7 +142,8 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
                 const double outExtent = std::min(length(chords.dx), length(chords.dy));
                 int dirLevel = maxLevel;
                 if (srcExtent > 0 && outExtent > 0)
-                    dirLevel = std::clamp(std::ilogb(std::min(outExtent / srcExtent, 1e30)), 0, maxLevel);
+                    dirLevel =
+                        std::clamp(std::ilogb(std::min(outExtent / srcExtent, 1e30)), 0, maxLevel);
                 level = std::min(level, dirLevel);
                 while (lmax / std::ldexp(1.0, level) > cap && level < dirLevel) ++level;
             }
@@ -156,13 +157,12 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
                 pyr.bilinear(level, d, o);
                 continue;
             }
-            const Vec2 centre{i + 0.5, j + 0.5};
-            const int chart = to.chart(centre);
+            const int chart = to.chart(mid);
             std::fill(acc.begin(), acc.end(), 0.0);
             double wsum = 0;
             for (const FilterTap& t : taps[(m - 1) * cap + (n - 1)]) {
                 Vec3 td;
-                const double w = t.weight * to.tap({centre.x + t.dx, centre.y + t.dy}, chart, &td);
+                const double w = t.weight * to.tap({mid.x + t.dx, mid.y + t.dy}, chart, &td);
                 if (!(w > 0)) continue;
                 pyr.bilinear(level, td, sample.data());
                 for (int k = 0; k < nc; ++k) acc[k] += w * sample[k];

@@ -12,6 +12,7 @@
 #include <envmap/image.h>
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -26,6 +27,9 @@ size_t defaultMemoryBudget();
 
 struct ReadOptions {
     size_t maxBytes = 0;  // 0: defaultMemoryBudget()
+    // Called with the header's size before any pixel buffer is allocated; throws to refuse
+    // the file (layout detection uses it to reject sizes that fit no layout).
+    std::function<void(int width, int height)> checkSize;
 };
 
 struct FileInfo {
