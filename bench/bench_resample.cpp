@@ -74,4 +74,8 @@ BENCHMARK_CAPTURE(convert, angular1000_to_cube512_area, LayoutKind::Angular, 100
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+
+BENCHMARK_CAPTURE(convert, small_latlong_to_cube1024, LayoutKind::LatLong, 256, LayoutKind::Cube, 1024, Filter::Area)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(convert, ll_to_ll, LayoutKind::LatLong, 2048, LayoutKind::LatLong, 1024, Filter::Area)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(convert, tiny, LayoutKind::LatLong, 512, LayoutKind::LatLong, 256, Filter::Area)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK_MAIN();

@@ -6,17 +6,15 @@
 
 namespace envmap::detail {
 
-// arctan on [0, 1]: Abramowitz & Stegun 4.4.49, |error| <= 2e-8 rad.
+// arctan on [0, 1]: Abramowitz & Stegun 4.4.49, |error| <= 2e-8 rad. The polynomial in
+// x^2 is evaluated by Estrin's scheme: four short independent chains instead of one
+// nine-deep Horner chain, which is what bounded the lookup's latency.
 inline double atanUnit(double x) {
-    const double x2 = x * x;
-    return x * (1.0 +
-                x2 * (-0.3333314528 +
-                      x2 * (0.1999355085 +
-                            x2 * (-0.1420889944 +
-                                  x2 * (0.1065626393 +
-                                        x2 * (-0.0752896400 +
-                                              x2 * (0.0429096138 +
-                                                    x2 * (-0.0161657367 + x2 * 0.0028662257))))))));
+    const double z = x * x, z2 = z * z, z4 = z2 * z2;
+    const double q0 = 1.0 - 0.3333314528 * z, q1 = 0.1999355085 - 0.1420889944 * z;
+    const double q2 = 0.1065626393 - 0.0752896400 * z, q3 = 0.0429096138 - 0.0161657367 * z;
+    const double r0 = q0 + q1 * z2, r1 = q2 + q3 * z2;
+    return x * (r0 + r1 * z4 + 0.0028662257 * (z4 * z4));
 }
 
 // atan2(y, x) to within 2e-8 rad, by octant reduction onto atanUnit.

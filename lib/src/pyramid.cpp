@@ -6,6 +6,48 @@
 #include <cmath>
 
 namespace envmap {
+namespace {
+
+// sum(w * L) over one row, non-finite values left out (flux.h).
+void rowFluxSum(const float* row, const double* w, int width, int nc, double* out) {
+    for (int i = 0; i < width; ++i)
+        for (int c = 0; c < nc; ++c) {
+            const float v = row[static_cast<size_t>(i) * nc + c];
+            if (std::isfinite(v)) out[c] += w[i] * v;
+        }
+}
+
+// One row of the 2x2 reduction: texel I of `out` is the solid-angle-weighted mean of
+// texels (2I..2I+1) of rows r0 and r1 (weights w0, w1; texels of zero solid angle, outside
+// a disc, do not count). NC > 0 fixes the channel count at compile time.
+template <int NC>
+void reduceRows(const float* r0, const float* r1, const double* w0, const double* w1, int width,
+                int ncRuntime, float* out) {
+    const int nc = NC > 0 ? NC : ncRuntime;
+    for (int I = 0; I < width; ++I, out += nc) {
+        const int i = 2 * I;
+        const double w[4] = {w0[i] > 0 ? w0[i] : 0.0, w0[i + 1] > 0 ? w0[i + 1] : 0.0,
+                             w1[i] > 0 ? w1[i] : 0.0, w1[i + 1] > 0 ? w1[i + 1] : 0.0};
+        const double wsum = w[0] + w[1] + w[2] + w[3];
+        const float* s[4] = {r0 + static_cast<size_t>(i) * nc, r0 + static_cast<size_t>(i + 1) * nc,
+                             r1 + static_cast<size_t>(i) * nc,
+                             r1 + static_cast<size_t>(i + 1) * nc};
+        if (!(wsum > 0)) {
+            for (int c = 0; c < nc; ++c) out[c] = 0.0f;
+            continue;
+        }
+        const double iw = 1.0 / wsum;
+        for (int c = 0; c < nc; ++c) {
+            // A zero weight must not let a NaN or Inf of an invalid texel in.
+            double acc = 0;
+            for (int t = 0; t < 4; ++t)
+                if (w[t] > 0) acc += w[t] * s[t][c];
+            out[c] = static_cast<float>(acc * iw);
+        }
+    }
+}
+
+}  // namespace
 
 Pyramid::Pyramid(const Image& level0, const Layout& layout, int threads, int maxLevels)
     : level0_(&level0), base_(&layout) {
@@ -22,35 +64,21 @@ Pyramid::Pyramid(const Image& level0, const Layout& layout, int threads, int max
             Image::uninitialized(coarse->width(), coarse->height(), nc, level0.channelNames);
         std::vector<double> rowFlux(k == 1 ? static_cast<size_t>(dst.height) * nc : 0, 0.0);
         parallelFor(dst.height, threads, [&](int J) {
-            std::vector<double> om0(fine.width()), om1(fine.width()), acc(nc);
+            std::vector<double> om0(fine.width()), om1(fine.width());
             fine.rowSolidAngles(2 * J, om0.data());
             fine.rowSolidAngles(2 * J + 1, om1.data());
+            const float* r0 = src.at(0, 2 * J);
+            const float* r1 = src.at(0, 2 * J + 1);
             if (k == 1) {
                 double* rf = &rowFlux[static_cast<size_t>(J) * nc];
-                for (int b = 0; b < 2; ++b)
-                    for (int i = 0; i < fine.width(); ++i) {
-                        const float* s = src.at(i, 2 * J + b);
-                        const double w = (b == 0 ? om0 : om1)[i];
-                        for (int c = 0; c < nc; ++c)
-                            if (std::isfinite(s[c])) rf[c] += w * s[c];
-                    }
+                rowFluxSum(r0, om0.data(), fine.width(), nc, rf);
+                rowFluxSum(r1, om1.data(), fine.width(), nc, rf);
             }
-            for (int I = 0; I < dst.width; ++I) {
-                std::fill(acc.begin(), acc.end(), 0.0);
-                double wsum = 0;
-                for (int b = 0; b < 2; ++b)
-                    for (int a = 0; a < 2; ++a) {
-                        const int i = 2 * I + a;
-                        const double w = (b == 0 ? om0 : om1)[i];
-                        if (w <= 0) continue;
-                        const float* s = src.at(i, 2 * J + b);
-                        for (int c = 0; c < nc; ++c) acc[c] += w * s[c];
-                        wsum += w;
-                    }
-                float* o = dst.at(I, J);
-                for (int c = 0; c < nc; ++c)
-                    o[c] = wsum > 0 ? static_cast<float>(acc[c] / wsum) : 0.0f;
-            }
+            float* o = dst.at(0, J);
+            if (nc == 3)
+                reduceRows<3>(r0, r1, om0.data(), om1.data(), dst.width, 3, o);
+            else
+                reduceRows<0>(r0, r1, om0.data(), om1.data(), dst.width, nc, o);
         });
         if (k == 1) {
             flux_.assign(nc, 0.0);
@@ -89,21 +117,11 @@ void Pyramid::bilinear(int k, Vec3 d, float* out) const {
     const double x = p.x - 0.5, y = p.y - 0.5;
     const int i0 = static_cast<int>(std::floor(x)), j0 = static_cast<int>(std::floor(y));
     const float fx = static_cast<float>(x - i0), fy = static_cast<float>(y - j0);
-    const float w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
     if (L.blockInterior(i0, j0)) {
-        const float* t00 = img.at(i0, j0);
-        const float* t10 = t00 + nc;
-        const float* t01 = img.at(i0, j0 + 1);
-        const float* t11 = t01 + nc;
-        if (nc == 3) {  // the common case, unrolled
-            out[0] = w[0] * t00[0] + w[1] * t10[0] + w[2] * t01[0] + w[3] * t11[0];
-            out[1] = w[0] * t00[1] + w[1] * t10[1] + w[2] * t01[1] + w[3] * t11[1];
-            out[2] = w[0] * t00[2] + w[1] * t10[2] + w[2] * t01[2] + w[3] * t11[2];
-            return;
-        }
-        for (int c = 0; c < nc; ++c) out[c] = w[0] * t00[c] + w[1] * t10[c] + w[2] * t01[c] + w[3] * t11[c];
+        blend(img, i0, j0, fx, fy, out);
         return;
     }
+    const float w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
     const int chart = L.chart(p);
     float wsum = 0;
     for (int c = 0; c < nc; ++c) out[c] = 0;

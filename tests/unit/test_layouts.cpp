@@ -392,3 +392,20 @@ TEST(LayoutNames, RoundTrip) {
     EXPECT_EQ(parseArrangement("3x2"), CubeArrangement::Grid3x2);
     EXPECT_EQ(parseConvention("openexr"), Convention::OpenEXR);
 }
+
+TEST(Layouts, LookupPositionMatchesPosition) {
+    // lookupPosition may use a polynomial atan2 (lat-long); it must stay within 1e-4 texel of
+    // position() at 16K, the largest size the README promises.
+    const auto dirs = randomDirections(200000, 11);
+    for (const LayoutSpec& spec : everyLayoutSpec(8192)) {
+        auto L = makeLayout(spec);
+        double worst = 0;
+        for (const Vec3& d : dirs) {
+            const Vec2 p = L->position(d), q = L->lookupPosition(d);
+            double dx = std::abs(p.x - q.x);
+            dx = std::min(dx, L->width() - dx);  // the lat-long seam: u = 0 and u = 1 meet
+            worst = std::max(worst, std::max(dx, std::abs(p.y - q.y)));
+        }
+        EXPECT_LT(worst, 1e-4) << name(spec);
+    }
+}

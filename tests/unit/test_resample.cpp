@@ -271,3 +271,29 @@ TEST(Resample, RejectsAnImageThatDoesNotMatchItsLayout) {
     auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 8));
     EXPECT_THROW(resample(Image(10, 10, 3), *from, *to), std::exception);
 }
+
+TEST(Resample, InterpolatedMapAgreesWithTheExactMap) {
+    // The default area filter interpolates the map output -> source over cells where its
+    // measured error is under a twentieth of a texel; exactMap evaluates every tap. On
+    // smooth inputs the two must agree far inside the accuracy the tests above ask for,
+    // for every pair, including the singular rims of the circular layouts.
+    Environment env = vmfEnv();
+    double worst = 0;
+    std::string worstPair;
+    for (const LayoutSpec& ss : comparableSpecs()) {
+        auto from = makeLayout(ss);
+        Image src = rasterize(env, *from, 2);
+        for (const LayoutSpec& ds : comparableSpecs()) {
+            auto to = makeLayout(ds);
+            ResampleOptions exact;
+            exact.exactMap = true;
+            const ResampleResult a = resample(src, *from, *to),
+                                 b = resample(src, *from, *to, exact);
+            const double e = relRmse(a.image, b.image, *to);
+            EXPECT_LT(e, 2e-3) << ss.describe() << " -> " << ds.describe();
+            if (e > worst) worst = e, worstPair = ss.describe() + " -> " + ds.describe();
+        }
+    }
+    std::printf("[resample] interpolated vs exact map: worst rel. RMSE %.2e (%s)\n", worst,
+                worstPair.c_str());
+}

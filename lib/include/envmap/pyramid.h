@@ -9,6 +9,7 @@
 #include <envmap/image.h>
 #include <envmap/layout.h>
 
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -32,8 +33,38 @@ class Pyramid {
     void bilinear(int k, Vec3 d, float* out) const;
     // The level-0 texel containing d.
     void nearest(Vec3 d, float* out) const;
+    // Bilinear reconstruction at position p of level k, where the 2x2 block around p is
+    // known to satisfy layout(k).blockInterior (no seam handling, no checks).
+    void bilinearInterior(int k, Vec2 p, float* out) const {
+        const Image& img = image(k);
+        const double x = p.x - 0.5, y = p.y - 0.5;
+        // x, y >= 0 in an interior block: truncation is floor, and much cheaper than
+        // std::floor without SSE4.1.
+        const int i0 = static_cast<int>(x), j0 = static_cast<int>(y);
+        const float fx = static_cast<float>(x - i0), fy = static_cast<float>(y - j0);
+        blend(img, i0, j0, fx, fy, out);
+    }
 
   private:
+    // The bilinear blend of texels (i0..i0+1, j0..j0+1) with fractions (fx, fy).
+    static void blend(const Image& img, int i0, int j0, float fx, float fy, float* out) {
+        const int nc = img.channels;
+        const float w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy,
+                    w11 = fx * fy;
+        const float* t00 = img.at(i0, j0);
+        const float* t10 = t00 + nc;
+        const float* t01 = img.at(i0, j0 + 1);
+        const float* t11 = t01 + nc;
+        if (nc == 3) {  // the common case, unrolled
+            out[0] = w00 * t00[0] + w10 * t10[0] + w01 * t01[0] + w11 * t11[0];
+            out[1] = w00 * t00[1] + w10 * t10[1] + w01 * t01[1] + w11 * t11[1];
+            out[2] = w00 * t00[2] + w10 * t10[2] + w01 * t01[2] + w11 * t11[2];
+            return;
+        }
+        for (int c = 0; c < nc; ++c)
+            out[c] = w00 * t00[c] + w10 * t10[c] + w01 * t01[c] + w11 * t11[c];
+    }
+
     // Texel (i, j) of level k as seen from a lookup in chart c; false if it has no valid
     // counterpart (outside a disc and not reachable by direction).
     bool resolveTexel(int k, int i, int j, int c, int* ri, int* rj) const;

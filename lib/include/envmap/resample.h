@@ -6,6 +6,8 @@
 // lengths (2-4 samples per axis at the level whose texels match the footprint, anisotropy
 // capped by maxSamplesPerAxis); and the solid-angle-weighted average of the bilinearly
 // reconstructed source over the samples (weights: the output's area element at each sample).
+// Where the map is smooth, the samples' source positions come from a biquadratic fit of the
+// map over 16x16-texel cells, with its error measured and bounded (resample.cpp).
 #pragma once
 
 #include <envmap/filter.h>
@@ -21,6 +23,10 @@ struct ResampleOptions {
     Filter filter = Filter::Area;
     int threads = 0;             // 0 = all hardware threads
     int maxSamplesPerAxis = 16;  // caps anisotropic footprints (the level rises instead)
+    // The area filter evaluates the map output -> source exactly on a sparse grid and
+    // interpolates it where the interpolation is measured to be accurate (resample.cpp).
+    // true evaluates every texel and tap exactly: a reference, about 2.5x slower.
+    bool exactMap = false;
     // Called with the fraction of output rows done, from worker threads (serialize inside).
     std::function<void(double)> progress;
 };

@@ -228,10 +228,12 @@ class Cube final : public Layout {
         return true;
     }
     double localTap(Vec2 q, int c, Vec3* d) const override {
-        const int f = chart(q);
-        if (f < 0 || (edge_ && !localInside(q))) return 0.0;
         double sc, tc;
         faceCoords(q, c, &sc, &tc);
+        // A tap is valid in any face's cell, and on the closed square of its own face c:
+        // a texel corner on the image border or beside an empty cross cell is inside.
+        const bool onFace = std::abs(sc) <= 1 && std::abs(tc) <= 1;
+        if ((chart(q) < 0 && !onFace) || (edge_ && !localInside(q) && !onFace)) return 0.0;
         const Vec3 v = faceVector(c, sc, tc);
         const double r2 = dot(v, v), inv = 1.0 / std::sqrt(r2);
         *d = inv * v;
