@@ -33,13 +33,14 @@ const Source& source(LayoutKind k, int size) {
 }
 
 void convert(benchmark::State& st, LayoutKind from, int fromSize, LayoutKind to, int toSize,
-             Filter f) {
+             Filter f, bool exactMap = false) {
     const Source& src = source(from, fromSize);
     // Cubes as six faces side by side (hstrip): no empty cross cells in the count.
     auto dst =
         makeLayout(LayoutSpec::withSize(to, toSize, Convention::GL, CubeArrangement::HStrip));
     ResampleOptions o;
     o.filter = f;
+    o.exactMap = exactMap;
     o.threads = static_cast<int>(st.range(0));
     for (auto _ : st) {
         ResampleResult r = resample(src.image, *src.layout, *dst, o);
@@ -55,6 +56,12 @@ void convert(benchmark::State& st, LayoutKind from, int fromSize, LayoutKind to,
 BENCHMARK_CAPTURE(convert, latlong4096_to_cube1024_area, LayoutKind::LatLong, 2048,
                   LayoutKind::Cube, 1024, Filter::Area)
     ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// The same with every tap's source position evaluated exactly (the reference path).
+BENCHMARK_CAPTURE(convert, latlong4096_to_cube1024_area_exactmap, LayoutKind::LatLong, 2048,
+                  LayoutKind::Cube, 1024, Filter::Area, true)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
@@ -74,8 +81,4 @@ BENCHMARK_CAPTURE(convert, angular1000_to_cube512_area, LayoutKind::Angular, 100
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-
-BENCHMARK_CAPTURE(convert, small_latlong_to_cube1024, LayoutKind::LatLong, 256, LayoutKind::Cube, 1024, Filter::Area)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(convert, ll_to_ll, LayoutKind::LatLong, 2048, LayoutKind::LatLong, 1024, Filter::Area)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(convert, tiny, LayoutKind::LatLong, 512, LayoutKind::LatLong, 256, Filter::Area)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK_MAIN();
