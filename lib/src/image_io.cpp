@@ -2,6 +2,7 @@
 #include <OpenImageIO/imageio.h>
 #include <envmap/error.h>
 #include <envmap/image_io.h>
+#include <envmap/parallel.h>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -545,21 +546,23 @@ Image readSideBySide(const std::vector<std::string>& files, const ReadOptions& o
 void writeSideBySide(const std::vector<std::string>& files, const Image& img,
                      const WriteOptions& opt) {
     const int n = img.width / static_cast<int>(files.size());
-    std::vector<std::pair<std::string, int>> temps;
+    // Files are encoded in parallel (EXR compression dominates writing), and renamed into
+    // place only when all of them are complete.
+    std::vector<std::pair<std::string, int>> temps(files.size(), {std::string(), -1});
     try {
-        for (size_t k = 0; k < files.size(); ++k) {
-            Image part(n, img.height, img.channels, img.channelNames);
+        parallelFor(static_cast<int>(files.size()), 0, [&](int k) {
+            Image part = Image::uninitialized(n, img.height, img.channels, img.channelNames);
             part.metadata = img.metadata;
             for (int j = 0; j < img.height; ++j)
-                std::copy(img.at(static_cast<int>(k) * n, j),
-                          img.at(static_cast<int>(k) * n, j) + size_t(n) * img.channels,
+                std::copy(img.at(k * n, j), img.at(k * n, j) + size_t(n) * img.channels,
                           part.at(0, j));
             int slot = -1;
             std::string tmp = writeTemp(files[k], part, opt, &slot);
-            temps.emplace_back(tmp, slot);
-        }
+            temps[k] = {tmp, slot};
+        });
     } catch (...) {
-        for (auto& [t, s] : temps) discard(t, s);
+        for (auto& [t, s] : temps)
+            if (!t.empty()) discard(t, s);
         throw;
     }
     for (size_t k = 0; k < files.size(); ++k) commit(temps[k].first, files[k], temps[k].second);
