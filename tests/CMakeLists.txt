@@ -24,7 +24,7 @@ endforeach()
 # End-to-end: the real CLI on real files.
 function(envmap_e2e_test name)
   add_executable(${name} e2e/${name}.cpp e2e/cli_support.cpp unit/test_support.cpp)
-  target_link_libraries(${name} PRIVATE envmap::envmap GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE envmap::envmap GTest::gtest_main nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
   target_compile_definitions(${name} PRIVATE
     ENVMAP_SHARED_DIR="${ENVMAP_SHARED_DIR}"

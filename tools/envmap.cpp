@@ -1,4 +1,6 @@
 // envmap command line: parses options, calls one library function per subcommand, prints.
+#include <envmap/analysis.h>
+#include <envmap/compare.h>
 #include <envmap/convert.h>
 #include <envmap/error.h>
 #include <envmap/generate.h>
@@ -254,6 +256,113 @@ int runConvert(LayoutKind to, const ConvertArgs& a) {
     return 0;
 }
 
+struct AnalyzeArgs {
+    std::string subject, convention = "gl", arrangement = "hcross", from, fromConvention,
+                         fromArrangement, match, matchBy = "worst", quantity = "solid-angle",
+                         heatmap, heatmapSphere, report, layouts;
+    int size = 0, width = 0, threads = 0;
+    long long texels = 6000000;
+    bool json = false, force = false;
+};
+
+std::vector<LayoutKind> parseLayoutList(const std::string& list) {
+    std::vector<LayoutKind> v;
+    std::stringstream ss(list);
+    std::string part;
+    while (std::getline(ss, part, ','))
+        v.push_back(parseOrThrow<LayoutKind>("--layouts", part, parseLayoutName, layoutNames()));
+    return v;
+}
+
+int runAnalyze(const AnalyzeArgs& a) {
+    AnalyzeOptions o;
+    o.subject = a.subject;
+    o.size = a.width > 0 ? a.width / 2 : a.size;
+    o.convention =
+        parseOrThrow<Convention>("--convention", a.convention, parseConvention, kConventions);
+    o.arrangement = parseOrThrow<CubeArrangement>("--arrangement", a.arrangement, parseArrangement,
+                                                  kArrangements);
+    o.hints = parseHints(a.from, a.fromConvention, a.fromArrangement);
+    if (!a.match.empty())
+        o.match = parseOrThrow<LayoutKind>("--match", a.match, parseLayoutName, layoutNames());
+    o.matchBy = a.matchBy == "median" ? MatchCriterion::Median : MatchCriterion::Worst;
+    if (a.matchBy != "median" && a.matchBy != "worst")
+        throw Error(ErrorKind::Usage,
+                    "--match-by: unknown value '" + a.matchBy + "' (one of: worst, median)");
+    o.quantity = parseOrThrow<Quantity>("--quantity", a.quantity, parseQuantity,
+                                        {"solid-angle", "anisotropy", "resolution"});
+    o.heatmap = a.heatmap;
+    o.heatmapSphere = a.heatmapSphere;
+    o.reportDir = a.report;
+    if (!a.layouts.empty()) o.reportLayouts = parseLayoutList(a.layouts);
+    o.reportTexels = a.texels;
+    o.overwrite = a.force;
+    o.threads = a.threads;
+    const AnalyzeResult r = analyze(o);
+    if (a.json) {
+        nlohmann::ordered_json j;
+        if (r.analysis) j = nlohmann::ordered_json::parse(toJson(*r.analysis));
+        if (r.matched)
+            j["match"] = {{"layout", layoutName(r.matched->kind)},
+                          {"criterion", a.matchBy},
+                          {"size", r.matched->size()},
+                          {"width", r.matched->width},
+                          {"height", r.matched->height}};
+        if (!r.written.empty()) j["written"] = r.written;
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    if (r.analysis) std::cout << toText(*r.analysis);
+    if (r.matched)
+        std::printf("  %-26s %s (size %d)\n", ("to match (" + a.matchBy + ")").c_str(),
+                    r.matched->describe().c_str(), r.matched->size());
+    for (const auto& f : r.written) std::printf("%s\n", f.c_str());
+    return 0;
+}
+
+struct CompareArgs {
+    std::string a, b, fromA, fromB, via, convention = "gl", arrangement = "hcross", diff;
+    int grid = 0, size = 0, diffWidth = 1024, threads = 0;
+    double peak = 0, failAbove = -1;
+    bool json = false, force = false;
+};
+
+// Exit 3 when --fail-above is exceeded: distinct from errors (1) and usage (2).
+int printComparison(const Comparison& c, const CompareArgs& a) {
+    std::cout << (a.json ? toJson(c) + "\n" : toText(c));
+    if (!a.diff.empty() && !a.json) std::printf("%s\n", a.diff.c_str());
+    if (a.failAbove >= 0 && !(c.worstRelRmse() <= a.failAbove)) {
+        std::fprintf(stderr, "envmap: relative RMSE %.4e exceeds --fail-above %.4e\n",
+                     c.worstRelRmse(), a.failAbove);
+        return 3;
+    }
+    return 0;
+}
+
+void addCompareOptions(CLI::App* c, CompareArgs& a) {
+    c->add_option("--grid", a.grid,
+                  "side N of the N x N equal-area direction grid (default: twice the finer "
+                  "map's texel count, at most 2048)");
+    c->add_option("--peak", a.peak, "PSNR peak (default: the largest value of the first map)");
+    c->add_option("--diff", a.diff, "write the difference (B - A) as a float lat-long EXR");
+    c->add_option("--diff-width", a.diffWidth, "width of the --diff lat-long (default 1024)");
+    c->add_option("--fail-above", a.failAbove,
+                  "exit with status 3 when the worst channel's relative RMSE exceeds this");
+    c->add_option("--threads", a.threads, "worker threads (default: all cores)");
+    c->add_flag("--json", a.json, "JSON on stdout");
+    c->add_flag("--force", a.force, "replace an existing --diff output");
+}
+
+CompareOptions compareOptions(const CompareArgs& a) {
+    CompareOptions o;
+    o.gridSize = a.grid;
+    o.peak = a.peak;
+    o.threads = a.threads;
+    if (a.diffWidth < 2 || a.diffWidth % 2)
+        throw Error(ErrorKind::Usage, "--diff-width must be even and positive");
+    return o;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -300,6 +409,57 @@ int main(int argc, char** argv) {
         subs.push_back(c);
     }
 
+    AnalyzeArgs an;
+    auto* anc = app.add_subcommand(
+        "analyze", "texel solid angle, angular resolution and anisotropy of a layout or a file");
+    anc->add_option("SUBJECT", an.subject,
+                    "a layout (" + joinedNames(layoutNames()) + ") or an environment-map file");
+    anc->add_option("--size", an.size, "layout size (lat-long height; face / disc / square side)");
+    anc->add_option("--width", an.width, "lat-long width (height = width / 2)");
+    anc->add_option("--convention", an.convention, "gl (default), openexr, zup");
+    anc->add_option("--arrangement", an.arrangement, "cube arrangement (default hcross)");
+    anc->add_option("--from", an.from, "a file's layout, overriding detection");
+    anc->add_option("--from-convention", an.fromConvention, "a file's convention");
+    anc->add_option("--from-arrangement", an.fromArrangement, "a file's cube arrangement");
+    anc->add_option("--match", an.match,
+                    "also print the size of this layout that matches the angular resolution");
+    anc->add_option("--match-by", an.matchBy, "worst (default: the coarsest texel) or median");
+    anc->add_option("--quantity", an.quantity,
+                    "heatmap quantity: solid-angle (default), anisotropy, resolution");
+    anc->add_option("--heatmap", an.heatmap, "write a false-colour PNG over the layout's image");
+    anc->add_option("--heatmap-sphere", an.heatmapSphere,
+                    "write the same on a common lat-long grid");
+    anc->add_option("--report", an.report,
+                    "write DIR/index.html comparing layouts at a texel budget");
+    anc->add_option("--layouts", an.layouts,
+                    "layouts of the report, comma-separated (default all)");
+    anc->add_option("--texels", an.texels, "texel budget of the report (default 6000000)");
+    anc->add_option("--threads", an.threads, "worker threads (default: all cores)");
+    anc->add_flag("--json", an.json, "JSON on stdout");
+    anc->add_flag("--force", an.force, "replace existing heatmap files");
+
+    CompareArgs cmp;
+    auto* cmpc = app.add_subcommand(
+        "compare", "compare two environment maps in any layouts over a common set of directions");
+    cmpc->add_option("A", cmp.a, "first map (the reference)")->required();
+    cmpc->add_option("B", cmp.b, "second map")->required();
+    cmpc->add_option("--from-a", cmp.fromA, "layout of A, overriding detection");
+    cmpc->add_option("--from-b", cmp.fromB, "layout of B, overriding detection");
+    addCompareOptions(cmpc, cmp);
+
+    CompareArgs rt;
+    auto* rtc = app.add_subcommand(
+        "roundtrip", "convert a map to another layout and back and report what it cost");
+    rtc->add_option("FILE", rt.a, "environment map")->required();
+    rtc->add_option("--via", rt.via, "layout to go through: " + joinedNames(layoutNames()))
+        ->required();
+    rtc->add_option("--size", rt.size,
+                    "size of the --via layout (default: keep the angular resolution)");
+    rtc->add_option("--convention", rt.convention, "convention of the --via layout");
+    rtc->add_option("--arrangement", rt.arrangement, "cube arrangement of the --via layout");
+    rtc->add_option("--from", rt.fromA, "layout of FILE, overriding detection");
+    addCompareOptions(rtc, rt);
+
     GenerateOptions gen;
     std::string genLayout = "latlong", genConv = "gl", genArr = "hcross", genSun;
     double sunElev = -1, sunAzim = -1000;
@@ -344,6 +504,35 @@ int main(int argc, char** argv) {
         }
         for (size_t k = 0; k < subs.size(); ++k)
             if (*subs[k]) return runConvert(targets[k].kind, args[k]);
+        if (*anc) return runAnalyze(an);
+        if (*cmpc) {
+            CompareFilesOptions o;
+            o.a = cmp.a;
+            o.b = cmp.b;
+            o.hintsA = parseHints(cmp.fromA, "", "");
+            o.hintsB = parseHints(cmp.fromB, "", "");
+            o.compare = compareOptions(cmp);
+            o.diffPath = cmp.diff;
+            o.diffWidth = cmp.diffWidth;
+            o.overwrite = cmp.force;
+            return printComparison(compareFiles(o), cmp);
+        }
+        if (*rtc) {
+            RoundTripOptions o;
+            o.input = rt.a;
+            o.hints = parseHints(rt.fromA, "", "");
+            o.via = parseOrThrow<LayoutKind>("--via", rt.via, parseLayoutName, layoutNames());
+            o.size = rt.size;
+            o.convention = parseOrThrow<Convention>("--convention", rt.convention, parseConvention,
+                                                    kConventions);
+            o.arrangement = parseOrThrow<CubeArrangement>("--arrangement", rt.arrangement,
+                                                          parseArrangement, kArrangements);
+            o.compare = compareOptions(rt);
+            o.diffPath = rt.diff;
+            o.diffWidth = rt.diffWidth;
+            o.overwrite = rt.force;
+            return printComparison(roundTripFile(o), rt);
+        }
         if (*g) {
             gen.layout.kind =
                 parseOrThrow<LayoutKind>("--layout", genLayout, parseLayoutName, layoutNames());

@@ -128,6 +128,18 @@ Image readEnvironment(const std::string& path, const LayoutHints& hints, size_t 
     return img;
 }
 
+Image readLinearEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes,
+                            const std::string& colourspaceIn, const std::string& ocioConfig,
+                            Detection* det, FileInfo* info) {
+    Image img = readEnvironment(path, hints, maxBytes, det, info);
+    // The working space is the config's scene_linear role.
+    if (!colourspaceIn.empty())
+        convertColourSpace(img, colourspaceIn, "scene_linear", ocioConfig);
+    else if (info->type == PixelType::UInt8 || info->type == PixelType::UInt16)
+        srgbToLinear(img);
+    return img;
+}
+
 ConvertReport convertFile(const ConvertOptions& o) {
     ConvertReport rep;
     auto t0 = std::chrono::steady_clock::now();
@@ -142,18 +154,12 @@ ConvertReport convertFile(const ConvertOptions& o) {
             throw Error(ErrorKind::Output, out + ": exists (use --force to replace it)");
     }
 
-    Image src = readEnvironment(o.input, o.from, o.maxBytes, &rep.source, &rep.inputInfo);
-    rep.secondsRead = seconds(t0);
-
     // Colour: to scene-linear before any filtering.
+    Image src = readLinearEnvironment(o.input, o.from, o.maxBytes, o.colourspaceIn, o.ocioConfig,
+                                      &rep.source, &rep.inputInfo);
+    rep.secondsRead = seconds(t0);
     const bool integerInput =
         rep.inputInfo.type == PixelType::UInt8 || rep.inputInfo.type == PixelType::UInt16;
-    // The working space is the config's scene_linear role.
-    if (!o.colourspaceIn.empty()) {
-        convertColourSpace(src, o.colourspaceIn, "scene_linear", o.ocioConfig);
-    } else if (integerInput) {
-        srgbToLinear(src);
-    }
     rep.nonFinite = handleNonFinite(src, o.nan);
     applyExposure(src, o.exposure);
 

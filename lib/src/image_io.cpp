@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -476,6 +477,26 @@ PixelType resolveOutputType(const std::string& path, const Image& img, const Wri
 void writeImage(const std::string& path, const Image& img, const WriteOptions& opt) {
     int slot = -1;
     const std::string tmp = writeTemp(path, img, opt, &slot);
+    commit(tmp, path, slot);
+}
+
+void writeTextFile(const std::string& path, const std::string& content, bool overwrite) {
+    std::error_code ec;
+    if (!overwrite && fs::exists(path, ec))
+        throw Error(ErrorKind::Output, path + ": exists (use --force to replace it)");
+    const std::string tmp = tempPathFor(path);
+    const int slot = registerTemp(tmp);
+    FILE* f = std::fopen(tmp.c_str(), "wb");
+    const bool ok = f && std::fwrite(content.data(), 1, content.size(), f) == content.size();
+    if (f && std::fclose(f) != 0 && ok) {
+        discard(tmp, slot);
+        throw Error(ErrorKind::Output, path + ": write failed: " + std::strerror(errno));
+    }
+    if (!ok) {
+        const std::string why = std::strerror(errno);
+        discard(tmp, slot);
+        throw Error(ErrorKind::Output, path + ": cannot write: " + why);
+    }
     commit(tmp, path, slot);
 }
 

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli_support.h"
@@ -284,5 +285,93 @@ TEST(Cli, RealMapThroughEveryLayoutAndBack) {
         // lossiest by far, by construction of the layout.
         EXPECT_LT(e, std::string(t) == "to-mirrorball" ? 0.03 : 0.02) << t;
         EXPECT_NEAR(fb[0] / fo[0], 1.0, 0.01) << t;
+    }
+}
+
+TEST(Cli, AnalyzeReportsALayoutAndAFile) {
+    CliRun r = run("analyze cube --size 64 --json --match latlong");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["layout"], "cube");
+    EXPECT_EQ(j["width"], 256);
+    EXPECT_EQ(j["height"], 192);
+    EXPECT_EQ(j["texels"], 256 * 192);
+    for (const char* k : {"min", "max", "mean", "max_over_min"})
+        EXPECT_GT(j["solid_angle"][k].get<double>(), 0) << k;
+    for (const char* k : {"best", "worst", "median"})
+        EXPECT_GT(j["resolution_deg"][k].get<double>(), 0) << k;
+    EXPECT_GT(j["anisotropy"]["max"].get<double>(), 1.5);
+    EXPECT_DOUBLE_EQ(j["used_fraction"].get<double>(), 0.5);
+    // A cube face centre texel 2/64 rad wide is matched by a lat-long 64 pi wide: 202.
+    EXPECT_EQ(j["match"]["layout"], "latlong");
+    EXPECT_EQ(j["match"]["width"].get<int>(), 202);
+    // A file: its layout and size come from the file.
+    r = run("analyze " + sample("sky_probe.exr") + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto f = nlohmann::json::parse(r.out);
+    EXPECT_EQ(f["layout"], "angular");
+    EXPECT_EQ(f["width"], 256);
+    // Heatmaps are PNGs; an unknown layout or quantity is a usage error.
+    WorkDir w;
+    r = run("analyze latlong --size 32 --heatmap " + w / "a.png" + " --heatmap-sphere " +
+            w / "b.png --quantity anisotropy");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_GT(readImage(w / "a.png").width, 64);
+    EXPECT_GT(readImage(w / "b.png").width, 64);
+    EXPECT_EQ(run("analyze hexagonal --size 8").code, 2);
+    EXPECT_EQ(run("analyze cube --size 8 --heatmap " + w / "c.png --quantity colour").code, 2);
+    EXPECT_EQ(run("analyze cube").code, 2);  // a layout needs --size
+}
+
+TEST(Cli, CompareAndRoundTripOnRealFiles) {
+    WorkDir w;
+    // The shipped sample in two layouts of one procedural sky.
+    CliRun r = run("compare " + sample("sky_latlong.exr") + " " + sample("sky_latlong.exr") +
+                   " --json --fail-above 0");
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["channels"][0]["rmse"].get<double>(), 0.0);
+    EXPECT_TRUE(j["channels"][0]["psnr_db"].is_null());  // infinite
+    r = run("compare " + sample("sky_latlong.exr") + " " + sample("sky_probe.exr") + " --diff " +
+            w / "diff.exr");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Image diff = readImage(w / "diff.exr");
+    EXPECT_EQ(diff.width, 1024);
+    EXPECT_EQ(diff.height, 512);
+    // --fail-above: status 3 when exceeded, and a one-line message.
+    r = run("roundtrip " + sample("sky_latlong.exr") + " --via mirrorball --fail-above 1e-6");
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find("exceeds --fail-above"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+    r = run("roundtrip " + sample("sky_latlong.exr") + " --via cube --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    j = nlohmann::json::parse(r.out);
+    EXPECT_NE(j["via"].get<std::string>().find("cube"), std::string::npos);
+    EXPECT_NEAR(j["channels"][0]["flux_ratio"].get<double>(), 1.0, 2e-3);
+    // A missing file: one line naming it, status 1.
+    r = run("compare " + w / "missing.exr " + sample("sky_latlong.exr"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("missing.exr"), std::string::npos);
+}
+
+TEST(Cli, CompareFindsTheOpenExrPairsAlike) {
+    REQUIRE_SHARED()
+    // Each OpenEXR sample pair holds one environment twice, as a lat-long and as a cube.
+    for (const char* p : {"KernerEnv", "StageEnv"}) {
+        const std::string ll = sharedPath(std::string("maps/openexr-images/") + p + "LatLong.exr");
+        const std::string cu = sharedPath(std::string("maps/openexr-images/") + p + "Cube.exr");
+        CliRun r = run("compare " + ll + " " + cu + " --json");
+        ASSERT_EQ(r.code, 0) << r.err;
+        const auto j = nlohmann::json::parse(r.out);
+        const double rel = j["worst_relative_rmse"].get<double>();
+        const double flux = j["channels"][0]["flux_ratio"].get<double>();
+        std::printf("[e2e] compare %s lat-long vs cube: worst rel. RMSE %.4f, flux ratio %.4f\n", p,
+                    rel, flux);
+        // Linear relative RMSE is dominated by the maps' small bright lamps, which the
+        // authors' cube (made from a finer original) and our lookup of their lat-long
+        // blur differently: measured 0.158 (KernerEnv) and 0.043 (StageEnv). The flux,
+        // which is what a renderer integrates, agrees to 2e-4.
+        EXPECT_LT(rel, 0.25) << p;
+        EXPECT_NEAR(flux, 1.0, 2e-3) << p;
     }
 }

@@ -61,6 +61,12 @@ ConvertReport convertFile(const ConvertOptions& options);
 Image readEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes,
                       Detection* detection, FileInfo* info);
 
+// readEnvironment, then to scene-linear: through OpenColorIO from `colourspaceIn` when
+// given, else 8/16-bit inputs are sRGB-decoded and float inputs taken as linear.
+Image readLinearEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes,
+                            const std::string& colourspaceIn, const std::string& ocioConfig,
+                            Detection* detection, FileInfo* info);
+
 // Replaces non-finite texels per policy; returns how many texels had any.
 size_t handleNonFinite(Image& img, NanPolicy policy);
 

@@ -59,6 +59,10 @@ PixelType resolveOutputType(const std::string& path, const Image& img, const Wri
 // Throws Error(Output); on failure no file is left at `path` or at the temporary name.
 void writeImage(const std::string& path, const Image& img, const WriteOptions& options);
 
+// A text file (JSON, HTML, SVG) written like an image: to a temporary name, renamed when
+// complete. Throws Error(Output).
+void writeTextFile(const std::string& path, const std::string& content, bool overwrite = true);
+
 // --- multi-file layouts: a pattern with "{face}" (cube) or "{half}" (paraboloid) ---
 bool isFacePattern(const std::string& path);
 bool isHalfPattern(const std::string& path);

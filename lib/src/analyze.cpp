@@ -1,0 +1,88 @@
+// The `envmap analyze` task: what to analyze, which pictures and report to write.
+#include <envmap/analysis.h>
+#include <envmap/convert.h>
+#include <envmap/error.h>
+#include <envmap/heatmap.h>
+#include <envmap/image_io.h>
+#include <envmap/report.h>
+
+#include <filesystem>
+
+namespace envmap {
+namespace {
+
+void writeHeatmap(const std::string& path, const Image& values, const std::string& title,
+                  bool overwrite) {
+    HeatmapOptions ho;
+    ho.title = title;
+    Image img = renderHeatmap(values, ho);
+    img.metadata["oiio:ColorSpace"] = "sRGB";
+    WriteOptions wo;
+    wo.type = PixelType::UInt8;
+    wo.overwrite = overwrite;
+    writeImage(path, img, wo);
+}
+
+std::string title(Quantity q, const LayoutSpec& s) {
+    const std::string unit = quantityUnit(q);
+    return s.describe() + ": " + quantityName(q) + (unit.empty() ? "" : " (" + unit + ")");
+}
+
+}  // namespace
+
+AnalyzeResult analyze(const AnalyzeOptions& o) {
+    AnalyzeResult r;
+    if (!o.reportDir.empty()) {
+        ReportOptions ro;
+        ro.layouts = o.reportLayouts;
+        ro.texelBudget = o.reportTexels;
+        ro.threads = o.threads;
+        writeReport(o.reportDir, ro);
+        r.written.push_back(o.reportDir + "/index.html");
+    }
+    if (o.subject.empty()) {
+        if (o.reportDir.empty())
+            throw Error(ErrorKind::Usage, "analyze needs a layout name or a file (or --report)");
+        return r;
+    }
+    LayoutSpec spec;
+    if (auto kind = parseLayoutName(o.subject)) {
+        if (o.size <= 0)
+            throw Error(ErrorKind::Usage, std::string("analyze ") + o.subject + " needs --size N");
+        spec = LayoutSpec::withSize(*kind, o.size, o.convention, o.arrangement);
+    } else {
+        std::error_code ec;
+        if (!std::filesystem::exists(o.subject, ec) && !isFacePattern(o.subject) &&
+            !isHalfPattern(o.subject)) {
+            std::string names;
+            for (LayoutKind k : allLayoutKinds())
+                names += (names.empty() ? "" : ", ") + std::string(layoutName(k));
+            throw Error(ErrorKind::Usage,
+                        o.subject + ": neither a layout (" + names + ") nor an existing file");
+        }
+        Detection det;
+        FileInfo info;
+        readEnvironment(o.subject, o.hints, 0, &det, &info);
+        spec = det.spec;
+    }
+    auto L = makeLayout(spec);
+    r.analysis = analyzeLayout(*L, o.threads);
+    if (o.match) {
+        const int n = matchingLayoutSize(*o.match, *r.analysis, o.matchBy, o.convention,
+                                         o.arrangement, o.threads);
+        r.matched = LayoutSpec::withSize(*o.match, n, o.convention, o.arrangement);
+    }
+    if (!o.heatmap.empty()) {
+        writeHeatmap(o.heatmap, quantityImage(*L, o.quantity, o.threads), title(o.quantity, spec),
+                     o.overwrite);
+        r.written.push_back(o.heatmap);
+    }
+    if (!o.heatmapSphere.empty()) {
+        writeHeatmap(o.heatmapSphere, quantityOnSphere(*L, o.quantity, o.sphereWidth, o.threads),
+                     title(o.quantity, spec) + " on a lat-long grid", o.overwrite);
+        r.written.push_back(o.heatmapSphere);
+    }
+    return r;
+}
+
+}  // namespace envmap
