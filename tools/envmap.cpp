@@ -260,7 +260,7 @@ struct AnalyzeArgs {
     std::string subject, convention = "gl", arrangement = "hcross", from, fromConvention,
                          fromArrangement, match, matchBy = "worst", quantity = "solid-angle",
                          heatmap, heatmapSphere, report, layouts;
-    int size = 0, width = 0, threads = 0;
+    int size = 0, width = 0, threads = 0, sphereWidth = 1024;
     long long texels = 6000000;
     bool json = false, force = false;
 };
@@ -293,6 +293,9 @@ int runAnalyze(const AnalyzeArgs& a) {
                                         {"solid-angle", "anisotropy", "resolution"});
     o.heatmap = a.heatmap;
     o.heatmapSphere = a.heatmapSphere;
+    if (a.sphereWidth < 2 || a.sphereWidth % 2)
+        throw Error(ErrorKind::Usage, "--sphere-width must be even and positive");
+    o.sphereWidth = a.sphereWidth;
     o.reportDir = a.report;
     if (!a.layouts.empty()) o.reportLayouts = parseLayoutList(a.layouts);
     o.reportTexels = a.texels;
@@ -429,6 +432,8 @@ int main(int argc, char** argv) {
     anc->add_option("--heatmap", an.heatmap, "write a false-colour PNG over the layout's image");
     anc->add_option("--heatmap-sphere", an.heatmapSphere,
                     "write the same on a common lat-long grid");
+    anc->add_option("--sphere-width", an.sphereWidth,
+                    "width of the --heatmap-sphere lat-long grid (default 1024)");
     anc->add_option("--report", an.report,
                     "write DIR/index.html comparing layouts at a texel budget");
     anc->add_option("--layouts", an.layouts,
