@@ -2,6 +2,7 @@
 #include <envmap/analysis.h>
 #include <envmap/compare.h>
 #include <envmap/convert.h>
+#include <envmap/convert_args.h>
 #include <envmap/error.h>
 #include <envmap/generate.h>
 #include <envmap/info.h>
@@ -18,37 +19,6 @@
 using namespace envmap;
 
 namespace {
-
-std::string joinedNames(const std::vector<std::string>& v) {
-    std::string s;
-    for (const auto& n : v) s += (s.empty() ? "" : ", ") + n;
-    return s;
-}
-std::vector<std::string> layoutNames() {
-    std::vector<std::string> v;
-    for (LayoutKind k : allLayoutKinds()) v.push_back(layoutName(k));
-    return v;
-}
-const std::vector<std::string> kArrangements = {"hcross", "vcross", "hstrip", "vstrip",
-                                                "3x2",    "exr",    "faces"};
-const std::vector<std::string> kConventions = {"gl", "openexr", "zup"};
-const std::vector<std::string> kFilters = {"area", "gaussian", "bilinear", "nearest"};
-
-// "512", "512M", "2G" (MiB by default) -> bytes.
-size_t parseBytes(const std::string& s) {
-    size_t pos = 0;
-    const double v = std::stod(s, &pos);
-    const std::string unit = s.substr(pos);
-    double mul = 1 << 20;
-    if (unit == "G" || unit == "GiB" || unit == "g")
-        mul = double(1 << 30);
-    else if (unit == "K" || unit == "KiB" || unit == "k")
-        mul = 1 << 10;
-    else if (!unit.empty() && unit != "M" && unit != "MiB" && unit != "m")
-        throw Error(ErrorKind::Usage, "--max-memory: unknown unit '" + unit + "' (use M or G)");
-    if (!(v > 0)) throw Error(ErrorKind::Usage, "--max-memory must be positive");
-    return static_cast<size_t>(v * mul);
-}
 
 // A progress bar on stderr, only on a terminal and only once the work has run a second.
 class Progress {
@@ -78,17 +48,12 @@ class Progress {
     std::chrono::steady_clock::time_point start_;
 };
 
-struct ConvertArgs {
-    std::string input, output, from, fromConvention, fromArrangement,
-        convention = "gl", arrangement, filter = "area", rotate, format = "auto", compression,
-        nan = "keep", colourIn, colourOut, ocioConfig, maxMemory;
-    int size = 0, width = 0, threads = 0;
-    double exposure = 0;
-    bool flip = false, force = false, verbose = false, quiet = false, json = false,
-         equalArea = false;
+// The to-X options: the library's ConvertArgs plus what only the command line prints.
+struct CliConvertArgs : ConvertArgs {
+    bool verbose = false, quiet = false, json = false;
 };
 
-void addConvertOptions(CLI::App* c, ConvertArgs& a, bool cube, bool latlong, bool octa) {
+void addConvertOptions(CLI::App* c, CliConvertArgs& a, bool cube, bool latlong, bool octa) {
     c->add_option(
          "INPUT", a.input,
          "input map (or a pattern with {face} for six cube faces, {half} for paraboloid halves)")
@@ -98,7 +63,7 @@ void addConvertOptions(CLI::App* c, ConvertArgs& a, bool cube, bool latlong, boo
          "output file (the format follows the extension; {face} / {half} patterns allowed)")
         ->required();
     c->add_option("--from", a.from,
-                  "input layout, overriding detection: " + joinedNames(layoutNames()));
+                  "input layout, overriding detection: " + joinNames(layoutNameList()));
     c->add_option("--from-convention", a.fromConvention,
                   "input convention: gl, openexr, zup (default: detected, else gl)");
     c->add_option("--from-arrangement", a.fromArrangement,
@@ -138,84 +103,8 @@ void addConvertOptions(CLI::App* c, ConvertArgs& a, bool cube, bool latlong, boo
     c->add_flag("--json", a.json, "print the report as JSON on stdout");
 }
 
-template <class T, class F>
-T parseOrThrow(const std::string& what, const std::string& v, F parse,
-               const std::vector<std::string>& names) {
-    auto r = parse(v);
-    if (!r)
-        throw Error(ErrorKind::Usage,
-                    what + ": unknown value '" + v + "' (one of: " + joinedNames(names) + ")");
-    return *r;
-}
-
-LayoutHints parseHints(const std::string& from, const std::string& conv, const std::string& arr) {
-    LayoutHints h;
-    if (!from.empty())
-        h.kind = parseOrThrow<LayoutKind>("--from", from, parseLayoutName, layoutNames());
-    if (!conv.empty())
-        h.convention =
-            parseOrThrow<Convention>("--from-convention", conv, parseConvention, kConventions);
-    if (!arr.empty())
-        h.arrangement = parseOrThrow<CubeArrangement>("--from-arrangement", arr, parseArrangement,
-                                                      kArrangements);
-    return h;
-}
-
-Orientation parseRotation(const std::string& s, bool flip) {
-    Orientation o;
-    o.flip = flip;
-    if (s.empty()) return o;
-    double v[3] = {0, 0, 0};
-    std::stringstream ss(s);
-    std::string part;
-    int n = 0;
-    while (std::getline(ss, part, ',')) {
-        if (n >= 3) throw Error(ErrorKind::Usage, "--rotate takes yaw,pitch,roll");
-        try {
-            v[n++] = std::stod(part);
-        } catch (...) {
-            throw Error(ErrorKind::Usage, "--rotate: '" + part + "' is not a number");
-        }
-    }
-    o.yawDeg = v[0], o.pitchDeg = v[1], o.rollDeg = v[2];
-    return o;
-}
-
-int runConvert(LayoutKind to, const ConvertArgs& a) {
-    ConvertOptions o;
-    o.input = a.input;
-    o.output = a.output;
-    o.from = parseHints(a.from, a.fromConvention, a.fromArrangement);
-    o.to = to;
-    if (to == LayoutKind::Octahedral && a.equalArea) o.to = LayoutKind::EqualAreaOctahedral;
-    o.size = a.size;
-    if (a.width > 0) {
-        if (a.width % 2) throw Error(ErrorKind::Usage, "--width must be even (lat-long is 2:1)");
-        o.size = a.width / 2;
-    }
-    if (a.size < 0 || a.width < 0)
-        throw Error(ErrorKind::Usage, "--size and --width must be positive");
-    o.toConvention =
-        parseOrThrow<Convention>("--convention", a.convention, parseConvention, kConventions);
-    if (!a.arrangement.empty() && a.arrangement != "faces")
-        o.toArrangement = parseOrThrow<CubeArrangement>("--arrangement", a.arrangement,
-                                                        parseArrangement, kArrangements);
-    if (a.arrangement == "faces" && !isFacePattern(a.output))
-        throw Error(ErrorKind::Usage,
-                    "--arrangement faces needs {face} in OUTPUT, e.g. out_{face}.exr");
-    o.rotate = parseRotation(a.rotate, a.flip);
-    o.exposure = a.exposure;
-    o.resample.filter = parseOrThrow<Filter>("--filter", a.filter, parseFilter, kFilters);
-    o.resample.threads = a.threads;
-    o.nan = parseOrThrow<NanPolicy>("--nan", a.nan, parseNanPolicy, {"keep", "zero", "neighbors"});
-    o.colourspaceIn = a.colourIn;
-    o.colourspaceOut = a.colourOut;
-    o.ocioConfig = a.ocioConfig;
-    o.write.type = parseOrThrow<PixelType>("--format", a.format, parsePixelType,
-                                           {"auto", "half", "float", "uint8", "uint16"});
-    o.write.compression = a.compression;
-    o.write.overwrite = a.force;
-    if (!a.maxMemory.empty()) o.maxBytes = parseBytes(a.maxMemory);
+int runConvert(LayoutKind to, const CliConvertArgs& a) {
+    ConvertOptions o = toConvertOptions(to, a);
     Progress progress(!a.quiet && !a.json);
     o.resample.progress = [&progress](double f) { progress(f); };
 
@@ -270,7 +159,7 @@ std::vector<LayoutKind> parseLayoutList(const std::string& list) {
     std::stringstream ss(list);
     std::string part;
     while (std::getline(ss, part, ','))
-        v.push_back(parseOrThrow<LayoutKind>("--layouts", part, parseLayoutName, layoutNames()));
+        v.push_back(parseOption<LayoutKind>("--layouts", part, parseLayoutName, layoutNameList()));
     return v;
 }
 
@@ -279,18 +168,18 @@ int runAnalyze(const AnalyzeArgs& a) {
     o.subject = a.subject;
     o.size = a.width > 0 ? a.width / 2 : a.size;
     o.convention =
-        parseOrThrow<Convention>("--convention", a.convention, parseConvention, kConventions);
-    o.arrangement = parseOrThrow<CubeArrangement>("--arrangement", a.arrangement, parseArrangement,
-                                                  kArrangements);
-    o.hints = parseHints(a.from, a.fromConvention, a.fromArrangement);
+        parseOption<Convention>("--convention", a.convention, parseConvention, conventionNames());
+    o.arrangement = parseOption<CubeArrangement>("--arrangement", a.arrangement, parseArrangement,
+                                                 arrangementNames());
+    o.hints = parseLayoutHints(a.from, a.fromConvention, a.fromArrangement);
     if (!a.match.empty())
-        o.match = parseOrThrow<LayoutKind>("--match", a.match, parseLayoutName, layoutNames());
+        o.match = parseOption<LayoutKind>("--match", a.match, parseLayoutName, layoutNameList());
     o.matchBy = a.matchBy == "median" ? MatchCriterion::Median : MatchCriterion::Worst;
     if (a.matchBy != "median" && a.matchBy != "worst")
         throw Error(ErrorKind::Usage,
                     "--match-by: unknown value '" + a.matchBy + "' (one of: worst, median)");
-    o.quantity = parseOrThrow<Quantity>("--quantity", a.quantity, parseQuantity,
-                                        {"solid-angle", "anisotropy", "resolution"});
+    o.quantity = parseOption<Quantity>("--quantity", a.quantity, parseQuantity,
+                                       {"solid-angle", "anisotropy", "resolution"});
     o.heatmap = a.heatmap;
     o.heatmapSphere = a.heatmapSphere;
     if (a.sphereWidth < 2 || a.sphereWidth % 2)
@@ -402,7 +291,7 @@ int main(int argc, char** argv) {
         {"to-octahedral", LayoutKind::Octahedral,
          "convert to an octahedral map (--equal-area for Clarberg's)"},
     };
-    std::vector<ConvertArgs> args(std::size(targets));
+    std::vector<CliConvertArgs> args(std::size(targets));
     std::vector<CLI::App*> subs;
     for (size_t k = 0; k < std::size(targets); ++k) {
         auto* c = app.add_subcommand(targets[k].name, targets[k].help);
@@ -416,7 +305,7 @@ int main(int argc, char** argv) {
     auto* anc = app.add_subcommand(
         "analyze", "texel solid angle, angular resolution and anisotropy of a layout or a file");
     anc->add_option("SUBJECT", an.subject,
-                    "a layout (" + joinedNames(layoutNames()) + ") or an environment-map file");
+                    "a layout (" + joinNames(layoutNameList()) + ") or an environment-map file");
     anc->add_option("--size", an.size, "layout size (lat-long height; face / disc / square side)");
     anc->add_option("--width", an.width, "lat-long width (height = width / 2)");
     anc->add_option("--convention", an.convention, "gl (default), openexr, zup");
@@ -456,7 +345,7 @@ int main(int argc, char** argv) {
     auto* rtc = app.add_subcommand(
         "roundtrip", "convert a map to another layout and back and report what it cost");
     rtc->add_option("FILE", rt.a, "environment map")->required();
-    rtc->add_option("--via", rt.via, "layout to go through: " + joinedNames(layoutNames()))
+    rtc->add_option("--via", rt.via, "layout to go through: " + joinNames(layoutNameList()))
         ->required();
     rtc->add_option("--size", rt.size,
                     "size of the --via layout (default: keep the angular resolution)");
@@ -471,7 +360,7 @@ int main(int argc, char** argv) {
     auto* g =
         app.add_subcommand("generate", "render a procedural HDR sky with a sun into any layout");
     g->add_option("OUTPUT", gen.output, "output file")->required();
-    g->add_option("--layout", genLayout, "layout: " + joinedNames(layoutNames()));
+    g->add_option("--layout", genLayout, "layout: " + joinNames(layoutNameList()));
     g->add_option("--size", gen.size, "size (lat-long height; face / disc / square side)");
     g->add_option("--convention", genConv, "gl, openexr, zup");
     g->add_option("--arrangement", genArr, "cube arrangement");
@@ -503,7 +392,7 @@ int main(int argc, char** argv) {
 
     try {
         if (*info) {
-            FileReport r = describeFile(infoPath, parseHints(infoFrom, infoConv, infoArr));
+            FileReport r = describeFile(infoPath, parseLayoutHints(infoFrom, infoConv, infoArr));
             std::cout << (infoJson ? toJson(r) + "\n" : toText(r));
             return 0;
         }
@@ -514,8 +403,8 @@ int main(int argc, char** argv) {
             CompareFilesOptions o;
             o.a = cmp.a;
             o.b = cmp.b;
-            o.hintsA = parseHints(cmp.fromA, "", "");
-            o.hintsB = parseHints(cmp.fromB, "", "");
+            o.hintsA = parseLayoutHints(cmp.fromA, "", "");
+            o.hintsB = parseLayoutHints(cmp.fromB, "", "");
             o.compare = compareOptions(cmp);
             o.diffPath = cmp.diff;
             o.diffWidth = cmp.diffWidth;
@@ -525,13 +414,13 @@ int main(int argc, char** argv) {
         if (*rtc) {
             RoundTripOptions o;
             o.input = rt.a;
-            o.hints = parseHints(rt.fromA, "", "");
-            o.via = parseOrThrow<LayoutKind>("--via", rt.via, parseLayoutName, layoutNames());
+            o.hints = parseLayoutHints(rt.fromA, "", "");
+            o.via = parseOption<LayoutKind>("--via", rt.via, parseLayoutName, layoutNameList());
             o.size = rt.size;
-            o.convention = parseOrThrow<Convention>("--convention", rt.convention, parseConvention,
-                                                    kConventions);
-            o.arrangement = parseOrThrow<CubeArrangement>("--arrangement", rt.arrangement,
-                                                          parseArrangement, kArrangements);
+            o.convention = parseOption<Convention>("--convention", rt.convention, parseConvention,
+                                                   conventionNames());
+            o.arrangement = parseOption<CubeArrangement>("--arrangement", rt.arrangement,
+                                                         parseArrangement, arrangementNames());
             o.compare = compareOptions(rt);
             o.diffPath = rt.diff;
             o.diffWidth = rt.diffWidth;
@@ -540,11 +429,11 @@ int main(int argc, char** argv) {
         }
         if (*g) {
             gen.layout.kind =
-                parseOrThrow<LayoutKind>("--layout", genLayout, parseLayoutName, layoutNames());
-            gen.layout.convention =
-                parseOrThrow<Convention>("--convention", genConv, parseConvention, kConventions);
-            gen.layout.arrangement = parseOrThrow<CubeArrangement>("--arrangement", genArr,
-                                                                   parseArrangement, kArrangements);
+                parseOption<LayoutKind>("--layout", genLayout, parseLayoutName, layoutNameList());
+            gen.layout.convention = parseOption<Convention>("--convention", genConv,
+                                                            parseConvention, conventionNames());
+            gen.layout.arrangement = parseOption<CubeArrangement>(
+                "--arrangement", genArr, parseArrangement, arrangementNames());
             if (gen.size <= 0) throw Error(ErrorKind::Usage, "--size must be positive");
             if (sunElev > -1 || sunAzim > -1000) {
                 const double e = (sunElev > -1 ? sunElev : 35.0) * kPi / 180,
@@ -553,8 +442,8 @@ int main(int argc, char** argv) {
                                         std::cos(e) * std::cos(az)};
             }
             gen.write.overwrite = genForce;
-            gen.write.type = parseOrThrow<PixelType>("--format", genFormat, parsePixelType,
-                                                     {"auto", "half", "float", "uint8", "uint16"});
+            gen.write.type =
+                parseOption<PixelType>("--format", genFormat, parsePixelType, pixelTypeNames());
             const auto flux = generateFile(gen);
             std::printf("%s (flux %.4f %.4f %.4f)\n", gen.output.c_str(), flux[0], flux[1],
                         flux[2]);

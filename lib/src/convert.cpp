@@ -200,6 +200,7 @@ ConvertReport convertFile(const ConvertOptions& o) {
 
     Image& out = r.image;
     tagLayout(out, ts);
+    for (const auto& [k, v] : o.metadata) out.metadata[k] = v;
     WriteOptions wo = o.write;
     wo.sourceType = rep.inputInfo.type;
     rep.outputType = resolveOutputType(outputs[0], out, wo);

@@ -412,6 +412,12 @@ FileInfo readFileInfo(const std::string& path) {
     return fi;
 }
 
+std::string readAttribute(const std::string& path, const std::string& name) {
+    QuietStderr quiet;
+    auto in = openInput(path);
+    return in->spec().get_string_attribute(name);
+}
+
 Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info) {
     QuietStderr quiet;
     auto in = openInput(path);

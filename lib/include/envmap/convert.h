@@ -9,6 +9,7 @@
 #include <envmap/resample.h>
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +36,8 @@ struct ConvertOptions {
     std::string colourspaceIn, colourspaceOut, ocioConfig;
     WriteOptions write;
     size_t maxBytes = 0;  // memory budget for the decoded input (0: default)
+    // Written into the output's metadata where the format holds it ("envmap:" keys).
+    std::map<std::string, std::string> metadata;
 };
 
 struct ConvertReport {

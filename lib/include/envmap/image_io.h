@@ -43,6 +43,9 @@ struct FileInfo {
 // Throws Error(Input) naming the file and what is wrong.
 Image readImage(const std::string& path, const ReadOptions& options = {}, FileInfo* info = nullptr);
 FileInfo readFileInfo(const std::string& path);
+// A string attribute of the file's header ("" when absent); throws Error(Input) like
+// readFileInfo.
+std::string readAttribute(const std::string& path, const std::string& name);
 
 struct WriteOptions {
     PixelType type = PixelType::Auto;  // Auto: half for EXR (float if a value needs it or

@@ -1,0 +1,55 @@
+// The options of the `to-X` subcommands as text and numbers, the form in which both the
+// command line and batch manifests (batch.h) give them, and their translation into
+// ConvertOptions. One translation, so that a manifest job means exactly what the same
+// options mean on the command line.
+#pragma once
+
+#include <envmap/convert.h>
+#include <envmap/error.h>
+
+#include <string>
+#include <vector>
+
+namespace envmap {
+
+struct ConvertArgs {
+    std::string input, output, from, fromConvention, fromArrangement,
+        convention = "gl", arrangement, filter = "area", rotate, format = "auto", compression,
+        nan = "keep", colourIn, colourOut, ocioConfig, maxMemory;
+    int size = 0, width = 0, threads = 0;
+    double exposure = 0;
+    bool flip = false, force = false, equalArea = false;
+};
+
+// Throws Error(Usage) naming the option as `prefix` + its long name ("--from" on the
+// command line, "from" in a manifest).
+ConvertOptions toConvertOptions(LayoutKind to, const ConvertArgs& args,
+                                const std::string& prefix = "--");
+
+// Input hints from --from, --from-convention, --from-arrangement (empty: not given).
+LayoutHints parseLayoutHints(const std::string& from, const std::string& convention,
+                             const std::string& arrangement, const std::string& prefix = "--");
+
+// "512", "512M", "2G" (MiB by default) -> bytes.
+size_t parseByteSize(const std::string& text, const std::string& option);
+
+// Names accepted by the options, for messages and help.
+std::vector<std::string> layoutNameList();
+const std::vector<std::string>& conventionNames();   // gl openexr zup
+const std::vector<std::string>& arrangementNames();  // hcross ... exr faces
+const std::vector<std::string>& filterNames();
+const std::vector<std::string>& pixelTypeNames();  // auto half float uint8 uint16
+std::string joinNames(const std::vector<std::string>& names);
+
+// parse(value), or Error(Usage): "OPTION: unknown value 'v' (one of: ...)".
+template <class T, class F>
+T parseOption(const std::string& option, const std::string& value, F parse,
+              const std::vector<std::string>& names) {
+    auto r = parse(value);
+    if (!r)
+        throw Error(ErrorKind::Usage,
+                    option + ": unknown value '" + value + "' (one of: " + joinNames(names) + ")");
+    return *r;
+}
+
+}  // namespace envmap

@@ -1,0 +1,140 @@
+#include <envmap/convert_args.h>
+#include <envmap/error.h>
+
+#include <sstream>
+
+namespace envmap {
+namespace {
+
+template <class T, class F>
+T parseOrThrow(const std::string& what, const std::string& v, F parse,
+               const std::vector<std::string>& names) {
+    return parseOption<T>(what, v, parse, names);
+}
+
+Orientation parseRotation(const std::string& s, bool flip, const std::string& option) {
+    Orientation o;
+    o.flip = flip;
+    if (s.empty()) return o;
+    double v[3] = {0, 0, 0};
+    std::stringstream ss(s);
+    std::string part;
+    int n = 0;
+    while (std::getline(ss, part, ',')) {
+        if (n >= 3) throw Error(ErrorKind::Usage, option + " takes yaw,pitch,roll");
+        try {
+            v[n++] = std::stod(part);
+        } catch (...) {
+            throw Error(ErrorKind::Usage, option + ": '" + part + "' is not a number");
+        }
+    }
+    o.yawDeg = v[0], o.pitchDeg = v[1], o.rollDeg = v[2];
+    return o;
+}
+
+}  // namespace
+
+const std::vector<std::string>& conventionNames() {
+    static const std::vector<std::string> v = {"gl", "openexr", "zup"};
+    return v;
+}
+const std::vector<std::string>& arrangementNames() {
+    static const std::vector<std::string> v = {"hcross", "vcross", "hstrip", "vstrip",
+                                               "3x2",    "exr",    "faces"};
+    return v;
+}
+const std::vector<std::string>& filterNames() {
+    static const std::vector<std::string> v = {"area", "gaussian", "bilinear", "nearest"};
+    return v;
+}
+const std::vector<std::string>& pixelTypeNames() {
+    static const std::vector<std::string> v = {"auto", "half", "float", "uint8", "uint16"};
+    return v;
+}
+
+std::vector<std::string> layoutNameList() {
+    std::vector<std::string> v;
+    for (LayoutKind k : allLayoutKinds()) v.push_back(layoutName(k));
+    return v;
+}
+
+std::string joinNames(const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& n : v) s += (s.empty() ? "" : ", ") + n;
+    return s;
+}
+
+size_t parseByteSize(const std::string& s, const std::string& option) {
+    size_t pos = 0;
+    double v = 0;
+    try {
+        v = std::stod(s, &pos);
+    } catch (...) {
+        throw Error(ErrorKind::Usage, option + ": '" + s + "' is not a size (e.g. 512M, 8G)");
+    }
+    const std::string unit = s.substr(pos);
+    double mul = 1 << 20;
+    if (unit == "G" || unit == "GiB" || unit == "g")
+        mul = double(1 << 30);
+    else if (unit == "K" || unit == "KiB" || unit == "k")
+        mul = 1 << 10;
+    else if (!unit.empty() && unit != "M" && unit != "MiB" && unit != "m")
+        throw Error(ErrorKind::Usage, option + ": unknown unit '" + unit + "' (use M or G)");
+    if (!(v > 0)) throw Error(ErrorKind::Usage, option + " must be positive");
+    return static_cast<size_t>(v * mul);
+}
+
+LayoutHints parseLayoutHints(const std::string& from, const std::string& conv,
+                             const std::string& arr, const std::string& p) {
+    LayoutHints h;
+    if (!from.empty())
+        h.kind = parseOrThrow<LayoutKind>(p + "from", from, parseLayoutName, layoutNameList());
+    if (!conv.empty())
+        h.convention = parseOrThrow<Convention>(p + "from-convention", conv, parseConvention,
+                                                conventionNames());
+    if (!arr.empty())
+        h.arrangement = parseOrThrow<CubeArrangement>(p + "from-arrangement", arr, parseArrangement,
+                                                      arrangementNames());
+    return h;
+}
+
+ConvertOptions toConvertOptions(LayoutKind to, const ConvertArgs& a, const std::string& p) {
+    ConvertOptions o;
+    o.input = a.input;
+    o.output = a.output;
+    o.from = parseLayoutHints(a.from, a.fromConvention, a.fromArrangement, p);
+    o.to = to;
+    if (to == LayoutKind::Octahedral && a.equalArea) o.to = LayoutKind::EqualAreaOctahedral;
+    if (a.size < 0 || a.width < 0)
+        throw Error(ErrorKind::Usage, p + "size and " + p + "width must be positive");
+    o.size = a.size;
+    if (a.width > 0) {
+        if (a.width % 2) throw Error(ErrorKind::Usage, p + "width must be even (lat-long is 2:1)");
+        o.size = a.width / 2;
+    }
+    o.toConvention = parseOrThrow<Convention>(p + "convention", a.convention, parseConvention,
+                                              conventionNames());
+    if (!a.arrangement.empty() && a.arrangement != "faces")
+        o.toArrangement = parseOrThrow<CubeArrangement>(p + "arrangement", a.arrangement,
+                                                        parseArrangement, arrangementNames());
+    if (a.arrangement == "faces" && !isFacePattern(a.output))
+        throw Error(ErrorKind::Usage, p + "arrangement faces needs {face} in the output, e.g. "
+                                          "out_{face}.exr");
+    o.rotate = parseRotation(a.rotate, a.flip, p + "rotate");
+    o.exposure = a.exposure;
+    o.resample.filter = parseOrThrow<Filter>(p + "filter", a.filter, parseFilter, filterNames());
+    o.resample.threads = a.threads;
+    o.nan =
+        parseOrThrow<NanPolicy>(p + "nan", a.nan, parseNanPolicy, {"keep", "zero", "neighbors"});
+    o.colourspaceIn = a.colourIn;
+    o.colourspaceOut = a.colourOut;
+    o.ocioConfig = a.ocioConfig;
+    o.write.type =
+        parseOrThrow<PixelType>(p + "format", a.format, parsePixelType, pixelTypeNames());
+    o.write.compression = a.compression;
+    o.write.overwrite = a.force;
+    if (!a.maxMemory.empty()) o.maxBytes = parseByteSize(a.maxMemory, p + "max-memory");
+    return o;
+}
+
+}  // namespace envmap
