@@ -1,5 +1,6 @@
 // envmap command line: parses options, calls one library function per subcommand, prints.
 #include <envmap/analysis.h>
+#include <envmap/batch.h>
 #include <envmap/compare.h>
 #include <envmap/convert.h>
 #include <envmap/convert_args.h>
@@ -255,6 +256,73 @@ CompareOptions compareOptions(const CompareArgs& a) {
     return o;
 }
 
+struct BatchArgs {
+    std::string manifest, maxMemory, report, shard;
+    int jobs = 1;
+    bool force = false, dryRun = false, failFast = false, quiet = false;
+};
+
+// "K/N", or "/N" with K from the scheduler's environment.
+void parseShard(const std::string& s, int* k, int* n) {
+    const size_t slash = s.find('/');
+    try {
+        if (slash == std::string::npos) throw std::invalid_argument(s);
+        *n = std::stoi(s.substr(slash + 1));
+        if (slash == 0) {
+            *k = shardIndexFromEnvironment();
+            if (*k < 0)
+                throw Error(ErrorKind::Usage,
+                            "--shard /N: neither SLURM_ARRAY_TASK_ID nor JOB_COMPLETION_INDEX is "
+                            "set");
+        } else {
+            *k = std::stoi(s.substr(0, slash));
+        }
+    } catch (const Error&) {
+        throw;
+    } catch (...) {
+        throw Error(ErrorKind::Usage, "--shard: '" + s + "' is not K/N (or /N)");
+    }
+}
+
+int runBatchCommand(const BatchArgs& a) {
+    const std::vector<BatchJob> jobs = loadManifest(a.manifest);
+    BatchOptions o;
+    o.jobs = a.jobs;
+    if (a.jobs < 1) throw Error(ErrorKind::Usage, "-j must be at least 1");
+    if (!a.maxMemory.empty()) o.maxMemory = parseByteSize(a.maxMemory, "--max-memory");
+    o.force = a.force;
+    o.dryRun = a.dryRun;
+    o.failFast = a.failFast;
+    if (!a.shard.empty()) parseShard(a.shard, &o.shardIndex, &o.shardCount);
+    const bool tty = !a.quiet && isatty(2);
+    const auto start = std::chrono::steady_clock::now();
+    if (tty)
+        o.progress = [&](int done, int total, int running, const std::string& current) {
+            const double t =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const double eta = done > 0 ? t / done * (total - done) : 0;
+            std::fprintf(stderr, "\r\033[K  [%d/%d] %d running, ETA %.0f s %s", done, total,
+                         running, eta, current.c_str());
+        };
+    const BatchResult r = runBatch(jobs, o);
+    if (tty) std::fprintf(stderr, "\r\033[K");
+    if (!a.report.empty()) writeTextFile(a.report, toJson(r) + "\n");
+    for (const JobResult& j : r.jobs) {
+        const std::string out = j.outputs.size() == 1 ? j.outputs[0] : j.outputs[0] + " ...";
+        if (j.status == JobStatus::Failed)
+            std::fprintf(stderr, "envmap: job %d: %s\n", j.manifestIndex, j.error.c_str());
+        else if (!a.quiet)
+            std::printf("%-9s %s (%s%s)\n", jobStatusName(j.status), out.c_str(), j.reason.c_str(),
+                        j.status == JobStatus::Done
+                            ? (", " + std::to_string(j.seconds).substr(0, 5) + " s").c_str()
+                            : "");
+    }
+    if (!a.quiet)
+        std::printf("%zu jobs: %d done, %d skipped, %d failed, %d not run, %.2f s\n", r.jobs.size(),
+                    r.done, r.skipped, r.failed, r.notRun, r.seconds);
+    return r.failed > 0 ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -354,6 +422,22 @@ int main(int argc, char** argv) {
     rtc->add_option("--from", rt.fromA, "layout of FILE, overriding detection");
     addCompareOptions(rtc, rt);
 
+    BatchArgs ba;
+    auto* bc =
+        app.add_subcommand("batch", "run the conversions of a JSON manifest (docs/batch.md)");
+    bc->add_option("MANIFEST", ba.manifest, "the manifest")->required();
+    bc->add_option("-j,--jobs", ba.jobs, "jobs at once (threads per job: cores / jobs)");
+    bc->add_option("--max-memory", ba.maxMemory,
+                   "memory budget of all running jobs, e.g. 8G (default: half the RAM)");
+    bc->add_flag("--force", ba.force, "redo jobs whose outputs are up to date");
+    bc->add_flag("--dry-run", ba.dryRun, "list what would run and what is up to date");
+    bc->add_flag("--fail-fast", ba.failFast, "start no new job after a failure");
+    bc->add_option("--report", ba.report, "write per-job status, timing and errors as JSON");
+    bc->add_option("--shard", ba.shard,
+                   "K/N: run only the jobs of shard K of N (by a hash of the output path); /N "
+                   "takes K from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX");
+    bc->add_flag("-q,--quiet", ba.quiet, "print nothing but errors");
+
     GenerateOptions gen;
     std::string genLayout = "latlong", genConv = "gl", genArr = "hcross", genSun;
     double sunElev = -1, sunAzim = -1000;
@@ -399,6 +483,7 @@ int main(int argc, char** argv) {
         for (size_t k = 0; k < subs.size(); ++k)
             if (*subs[k]) return runConvert(targets[k].kind, args[k]);
         if (*anc) return runAnalyze(an);
+        if (*bc) return runBatchCommand(ba);
         if (*cmpc) {
             CompareFilesOptions o;
             o.a = cmp.a;
