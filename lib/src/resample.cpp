@@ -118,9 +118,16 @@ struct RowCurve {
 // fit's measured error bound in source pixels.
 struct CellFit {
     Point g[3][3];
-    int x0, y0, sx, sy;
-    double bound;
-    double c[3][3][3];
+    int x0 = 0, y0 = 0, sx = 1, sy = 1;
+    double bound = HUGE_VAL;
+    double c[3][3][3] = {};
+    bool wholeInside = false;  // every texel of the cell lies wholly in the valid region
+    // Per source level: whether every tap of the cell reads interior blocks of one chart
+    // (-1: not known yet).
+    mutable signed char interior[32] = {};
+    // The cell's image in the source (level 0 pixels), grown by the fit's largest
+    // overshoot between its nodes and by its error bound.
+    double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
 
     // The power-basis coefficients of the quadratic through f(0), f(1/2), f(1).
     static void powerBasis(double f0, double f1, double f2, double* out) {
@@ -231,14 +238,15 @@ class Resampler {
     // leading x^3 and y^3 terms' errors peak near quarter points, and the four see each
     // quadrant, which matters where the map is not polynomial (near a singular rim). Where the cell
     // lies in one output chart, every point is valid and the bound is small enough, every texel's
-    // corners are interpolated. Otherwise the cell is split, down to 2x2, and what still fails
-    // takes the exact path texel by texel.
+    // corners are interpolated. Otherwise the cell is split, down to single texels, and what still
+    // fails takes the exact path texel by texel.
     void cell(Image& out, int x0, int y0, int sx, int sy, float* sample, double* acc) const {
         const int ch = to_.chart({x0 + 0.5, y0 + 0.5});
         bool ok = ch >= 0 && to_.chart({x0 + sx - 0.5, y0 + 0.5}) == ch &&
                   to_.chart({x0 + 0.5, y0 + sy - 0.5}) == ch &&
                   to_.chart({x0 + sx - 0.5, y0 + sy - 0.5}) == ch;
-        CellFit fit{{}, x0, y0, sx, sy, HUGE_VAL, {}};
+        CellFit fit;
+        fit.x0 = x0, fit.y0 = y0, fit.sx = sx, fit.sy = sy;
         auto& g = fit.g;
         for (int b = 0; b < 3 && ok; ++b)
             for (int a = 0; a < 3 && ok; ++a) {
@@ -247,6 +255,31 @@ class Resampler {
             }
         if (ok) {
             fit.fitPowerBasis();
+            std::fill(std::begin(fit.interior), std::end(fit.interior), -1);
+            // A quadratic through f(0), f(1/2), f(1) strays from their range by at most
+            // |f(0) - 2 f(1/2) + f(1)| / 8 on [0, 1]; a biquadratic by the sum over both
+            // directions of the largest such term.
+            double bendX = 0, bendY = 0;
+            fit.xmin = fit.ymin = HUGE_VAL;
+            fit.xmax = fit.ymax = -HUGE_VAL;
+            for (int k = 0; k < 3; ++k) {
+                const Point &r0 = g[k][0], &r1 = g[k][1], &r2 = g[k][2];
+                const Point &c0 = g[0][k], &c1 = g[1][k], &c2 = g[2][k];
+                bendX = std::max({bendX, std::abs(r0.p.x - 2 * r1.p.x + r2.p.x),
+                                  std::abs(r0.p.y - 2 * r1.p.y + r2.p.y)});
+                bendY = std::max({bendY, std::abs(c0.p.x - 2 * c1.p.x + c2.p.x),
+                                  std::abs(c0.p.y - 2 * c1.p.y + c2.p.y)});
+                for (int a = 0; a < 3; ++a) {
+                    fit.xmin = std::min(fit.xmin, g[k][a].p.x);
+                    fit.xmax = std::max(fit.xmax, g[k][a].p.x);
+                    fit.ymin = std::min(fit.ymin, g[k][a].p.y);
+                    fit.ymax = std::max(fit.ymax, g[k][a].p.y);
+                }
+            }
+            fit.wholeInside = to_.inside({double(x0), double(y0)}) &&
+                              to_.inside({double(x0 + sx), double(y0)}) &&
+                              to_.inside({double(x0), double(y0 + sy)}) &&
+                              to_.inside({double(x0 + sx), double(y0 + sy)});
             fit.bound = 0;
             for (double v : {0.25, 0.75})
                 for (double u : {0.25, 0.75}) {
@@ -256,6 +289,8 @@ class Resampler {
                     fit.bound =
                         std::max(fit.bound, std::hypot(exact.p.x - f.p.x, exact.p.y - f.p.y));
                 }
+            const double margin = (bendX + bendY) / 8 + fit.bound;
+            fit.xmin -= margin, fit.ymin -= margin, fit.xmax += margin, fit.ymax += margin;
         }
         if (ok) {
             // The level most texels of the cell will read (cf. choose()): the bound must
@@ -267,7 +302,7 @@ class Resampler {
             ok = fit.bound <= bendTolerance(lmin, std::ldexp(1.0, level));
         }
         if (!ok) {
-            if (sx > 2 || sy > 2) {
+            if (sx > 1 || sy > 1) {
                 const int hx = (sx + 1) / 2, hy = (sy + 1) / 2;
                 cell(out, x0, y0, hx, hy, sample, acc);
                 if (sx > hx) cell(out, x0 + hx, y0, sx - hx, hy, sample, acc);
@@ -342,7 +377,7 @@ class Resampler {
     // `common` holds the fit along the texel row's centre line and its quarter lines.
     bool fastTexel(int i, int j, const CellFit& fit, const RowCurve* common, const RowCurve& dv,
                    float* o) const {
-        if (to_.texelPartial(i, j)) return false;
+        if (!fit.wholeInside && to_.texelPartial(i, j)) return false;
         // The footprint: the fit's derivatives at the texel centre, per output pixel.
         const double isx = 1.0 / fit.sx, isy = 1.0 / fit.sy;
         const double uc = (i - fit.x0 + 0.5) * isx;
@@ -388,21 +423,16 @@ class Resampler {
                 ymin = std::min(ymin, t->y), ymax = std::max(ymax, t->y);
             }
         }
-        // Every tap's bilinear footprint lies in the level's blocks spanned by the taps.
-        // Valid regions are convex within a chart (faces, discs, squares), so the four
-        // extreme blocks being interior and in one chart covers the ones between. (Below
-        // 0.5 no block is interior; above it truncation is floor.)
-        if (!(xmin >= 0.5 && ymin >= 0.5)) return false;
-        const Layout& L = pyr_.layout(level);
-        const int i0 = static_cast<int>(xmin - 0.5), i1 = static_cast<int>(xmax - 0.5);
-        const int j0 = static_cast<int>(ymin - 0.5), j1 = static_cast<int>(ymax - 0.5);
-        if (!L.blockInterior(i0, j0) || !L.blockInterior(i1, j0) || !L.blockInterior(i0, j1) ||
-            !L.blockInterior(i1, j1))
-            return false;
-        const int ch = L.chart({i0 + 0.5, j0 + 0.5});
-        if (L.chart({i1 + 1.5, j0 + 0.5}) != ch || L.chart({i0 + 0.5, j1 + 1.5}) != ch ||
-            L.chart({i1 + 1.5, j1 + 1.5}) != ch)
-            return false;
+        // Every tap's bilinear footprint must lie in interior blocks of one chart: known
+        // for the whole cell at this level, or checked on the taps' own box.
+        // (The cell's box is checked against the taps themselves: it only saves work.)
+        signed char& known = fit.interior[level];
+        if (known < 0)
+            known =
+                interiorBox(level, fit.xmin * inv, fit.xmax * inv, fit.ymin * inv, fit.ymax * inv);
+        const bool inCell = known && xmin >= fit.xmin * inv && xmax <= fit.xmax * inv &&
+                            ymin >= fit.ymin * inv && ymax <= fit.ymax * inv;
+        if (!inCell && !interiorBox(level, xmin, xmax, ymin, ymax)) return false;
         if (n == 1 && m == 1) {
             pyr_.bilinearInterior(level, {taps[0].x, taps[0].y}, o);
             return true;
@@ -412,6 +442,25 @@ class Resampler {
         else
             sumTaps<0>(taps, t, level, o);
         return true;
+    }
+
+    // True when every position in [xmin, xmax] x [ymin, ymax] (level pixels) reads blocks
+    // of level `level` that are interior and in one chart. Valid regions are convex within
+    // a chart (faces, discs, squares), so the four extreme blocks being interior and in one
+    // chart covers the ones between. (Below 0.5 no block is interior; above it truncation
+    // is floor.)
+    bool interiorBox(int level, double xmin, double xmax, double ymin, double ymax) const {
+        if (!(xmin >= 0.5 && ymin >= 0.5)) return false;
+        const Layout& L = pyr_.layout(level);
+        if (!(xmax < L.width() && ymax < L.height())) return false;
+        const int i0 = static_cast<int>(xmin - 0.5), i1 = static_cast<int>(xmax - 0.5);
+        const int j0 = static_cast<int>(ymin - 0.5), j1 = static_cast<int>(ymax - 0.5);
+        if (!L.blockInterior(i0, j0) || !L.blockInterior(i1, j0) || !L.blockInterior(i0, j1) ||
+            !L.blockInterior(i1, j1))
+            return false;
+        const int ch = L.chart({i0 + 0.5, j0 + 0.5});
+        return L.chart({i1 + 1.5, j0 + 0.5}) == ch && L.chart({i0 + 0.5, j1 + 1.5}) == ch &&
+               L.chart({i1 + 1.5, j1 + 1.5}) == ch;
     }
 
     // The weighted mean of the level's bilinear reconstruction at taps [begin, end). NC > 0
