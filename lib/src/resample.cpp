@@ -236,10 +236,10 @@ class Resampler {
     // interpolant's error measured at four more exact points, the quarter points (1/4 or
     // 3/4, 1/4 or 3/4) of the cell: a biquadratic reproduces every term up to x^2 y^2, the
     // leading x^3 and y^3 terms' errors peak near quarter points, and the four see each
-    // quadrant, which matters where the map is not polynomial (near a singular rim). Where the cell
-    // lies in one output chart, every point is valid and the bound is small enough, every texel's
-    // corners are interpolated. Otherwise the cell is split, down to single texels, and what still
-    // fails takes the exact path texel by texel.
+    // quadrant, which matters where the map is not polynomial (near a singular rim). Where
+    // the cell lies in one output chart, every point is valid and the bound is small
+    // enough, every texel's corners are interpolated. Otherwise the cell is split, down to
+    // single texels, and what still fails takes the exact path texel by texel.
     void cell(Image& out, int x0, int y0, int sx, int sy, float* sample, double* acc) const {
         const int ch = to_.chart({x0 + 0.5, y0 + 0.5});
         bool ok = ch >= 0 && to_.chart({x0 + sx - 0.5, y0 + 0.5}) == ch &&
