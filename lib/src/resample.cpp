@@ -408,6 +408,7 @@ class Resampler {
         };
         Tap taps[kMaxTaps];
         double xmin = HUGE_VAL, xmax = -HUGE_VAL, ymin = HUGE_VAL, ymax = -HUGE_VAL;
+        double wmin = HUGE_VAL;
         Tap* t = taps;
         const double du = 1.0 / (n * fit.sx), u0 = (i - fit.x0) / double(fit.sx) + 0.5 * du;
         for (int r = 0; r < m; ++r) {
@@ -421,8 +422,10 @@ class Resampler {
                 t->w = rc->w[0] + u * (rc->w[1] + u * rc->w[2]);
                 xmin = std::min(xmin, t->x), xmax = std::max(xmax, t->x);
                 ymin = std::min(ymin, t->y), ymax = std::max(ymax, t->y);
+                wmin = std::min(wmin, t->w);
             }
         }
+        if (!(wmin > 0)) return false;  // the fitted area element must stay a weight
         // Every tap's bilinear footprint must lie in interior blocks of one chart: known
         // for the whole cell at this level, or checked on the taps' own box.
         // (The cell's box is checked against the taps themselves: it only saves work.)
