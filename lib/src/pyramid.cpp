@@ -8,15 +8,6 @@
 namespace envmap {
 namespace {
 
-// sum(w * L) over one row, non-finite values left out (flux.h).
-void rowFluxSum(const float* row, const double* w, int width, int nc, double* out) {
-    for (int i = 0; i < width; ++i)
-        for (int c = 0; c < nc; ++c) {
-            const float v = row[static_cast<size_t>(i) * nc + c];
-            if (std::isfinite(v)) out[c] += w[i] * v;
-        }
-}
-
 // One row of the 2x2 reduction: texel I of `out` is the solid-angle-weighted mean of
 // texels (2I..2I+1) of rows r0 and r1 (weights w0, w1; texels of zero solid angle, outside
 // a disc, do not count). NC > 0 fixes the channel count at compile time.
@@ -50,45 +41,43 @@ void reduceRows(const float* r0, const float* r1, const double* w0, const double
 }  // namespace
 
 Pyramid::Pyramid(const Image& level0, const Layout& layout, int threads, int maxLevels)
-    : level0_(&level0), base_(&layout) {
-    layouts_.emplace_back();
-    images_.emplace_back();
+    : level0_(&level0), base_(&layout), threads_(threads) {
     int nl = layout.maxPyramidLevels();
     if (maxLevels >= 0) nl = std::min(nl, maxLevels);
-    const int nc = level0.channels;
-    for (int k = 1; k <= nl; ++k) {
-        const Layout& fine = this->layout(k - 1);
-        const Image& src = image(k - 1);
-        auto coarse = layout.resized(fine.width() / 2, fine.height() / 2);
+    layouts_.emplace_back();
+    for (int k = 1; k <= nl; ++k)
+        layouts_.push_back(layout.resized(layout.width() >> k, layout.height() >> k));
+    images_.resize(nl + 1);
+    ready_ = std::make_unique<std::atomic<bool>[]>(nl + 1);
+    for (int k = 0; k <= nl; ++k) ready_[k] = k == 0;
+    flux_ = computeFlux(level0, layout, threads);
+}
+
+void Pyramid::build(int k) const {
+    std::lock_guard<std::mutex> lock(buildMutex_);
+    for (int l = 1; l <= k; ++l) {
+        if (ready_[l].load(std::memory_order_relaxed)) continue;
+        const Layout& fine = layout(l - 1);
+        const Image& src = l == 1 ? *level0_ : images_[l - 1];
+        const Layout& coarse = layout(l);
+        const int nc = level0_->channels;
         Image dst =
-            Image::uninitialized(coarse->width(), coarse->height(), nc, level0.channelNames);
-        std::vector<double> rowFlux(k == 1 ? static_cast<size_t>(dst.height) * nc : 0, 0.0);
-        parallelFor(dst.height, threads, [&](int J) {
+            Image::uninitialized(coarse.width(), coarse.height(), nc, level0_->channelNames);
+        parallelFor(dst.height, threads_, [&](int J) {
             std::vector<double> om0(fine.width()), om1(fine.width());
             fine.rowSolidAngles(2 * J, om0.data());
             fine.rowSolidAngles(2 * J + 1, om1.data());
             const float* r0 = src.at(0, 2 * J);
             const float* r1 = src.at(0, 2 * J + 1);
-            if (k == 1) {
-                double* rf = &rowFlux[static_cast<size_t>(J) * nc];
-                rowFluxSum(r0, om0.data(), fine.width(), nc, rf);
-                rowFluxSum(r1, om1.data(), fine.width(), nc, rf);
-            }
             float* o = dst.at(0, J);
             if (nc == 3)
                 reduceRows<3>(r0, r1, om0.data(), om1.data(), dst.width, 3, o);
             else
                 reduceRows<0>(r0, r1, om0.data(), om1.data(), dst.width, nc, o);
         });
-        if (k == 1) {
-            flux_.assign(nc, 0.0);
-            for (int J = 0; J < dst.height; ++J)
-                for (int c = 0; c < nc; ++c) flux_[c] += rowFlux[static_cast<size_t>(J) * nc + c];
-        }
-        layouts_.push_back(std::move(coarse));
-        images_.push_back(std::move(dst));
+        images_[l] = std::move(dst);
+        ready_[l].store(true, std::memory_order_release);
     }
-    if (flux_.empty()) flux_ = computeFlux(level0, layout, threads);
 }
 
 bool Pyramid::resolveTexel(int k, int i, int j, int c, int* ri, int* rj) const {

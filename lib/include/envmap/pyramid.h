@@ -9,8 +9,10 @@
 #include <envmap/image.h>
 #include <envmap/layout.h>
 
+#include <atomic>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 namespace envmap {
@@ -18,15 +20,21 @@ namespace envmap {
 class Pyramid {
   public:
     // `level0` and `layout` must outlive the pyramid (level 0 is not copied). At most
-    // `maxLevels` reductions are built (-1: down to the smallest size the layout allows).
+    // `maxLevels` reductions exist (-1: down to the smallest size the layout allows); each
+    // is built the first time it is read (most conversions read level 0 only), by any
+    // thread, under a lock, with `threads` workers.
     Pyramid(const Image& level0, const Layout& layout, int threads = 0, int maxLevels = -1);
 
     int levels() const { return static_cast<int>(layouts_.size()); }
     const Layout& layout(int k) const { return k == 0 ? *base_ : *layouts_[k]; }
-    const Image& image(int k) const { return k == 0 ? *level0_ : images_[k]; }
+    const Image& image(int k) const {
+        if (k == 0) return *level0_;
+        if (!ready_[k].load(std::memory_order_acquire)) build(k);
+        return images_[k];
+    }
     int channels() const { return level0_->channels; }
 
-    // Per-channel flux of level 0 (flux.h), accumulated while the first reduction is built.
+    // Per-channel flux of level 0 (flux.h).
     const std::vector<double>& flux() const { return flux_; }
 
     // Bilinear reconstruction at level k (texel values at texel centres), out[channels].
@@ -69,10 +77,16 @@ class Pyramid {
     // counterpart (outside a disc and not reachable by direction).
     bool resolveTexel(int k, int i, int j, int c, int* ri, int* rj) const;
 
+    // Builds level k (and the levels above it first).
+    void build(int k) const;
+
     const Image* level0_;
     const Layout* base_;
+    int threads_;
     std::vector<std::unique_ptr<Layout>> layouts_;  // [0] unused (base_)
-    std::vector<Image> images_;                     // [0] unused (level0_)
+    mutable std::vector<Image> images_;             // [0] unused (level0_)
+    mutable std::unique_ptr<std::atomic<bool>[]> ready_;
+    mutable std::mutex buildMutex_;
     std::vector<double> flux_;
 };
 
