@@ -177,11 +177,11 @@ class Resampler {
           opt_(opt),
           nc_(src.channels),
           filtered_(opt.filter == Filter::Area || opt.filter == Filter::Gaussian),
-          // The interpolated path places taps inside the texel (the area filter's support),
-          // and its level k > 0 positions are level-0 positions scaled by 2^-k, which holds
-          // for centre-sampled sources only.
-          interpolated_(opt.filter == Filter::Area && !opt.exactMap &&
-                        opt.maxSamplesPerAxis <= kMaxSamples),
+          // The interpolated path places taps inside the texel (the area filter's support,
+          // and bilinear's one tap at the centre), and its level k > 0 positions are level-0
+          // positions scaled by 2^-k, which holds for centre-sampled sources only.
+          interpolated_((opt.filter == Filter::Area || opt.filter == Filter::Bilinear) &&
+                        !opt.exactMap && opt.maxSamplesPerAxis <= kMaxSamples),
           scaledLevels_(!from.spec().edgeSampled()),
           pyr_(src, from, threads, filtered_ ? -1 : 0),
           cap_(std::max(1, opt.maxSamplesPerAxis)),
@@ -387,17 +387,18 @@ class Resampler {
         const double ey = (dv.x[0] + uc * (dv.x[1] + uc * dv.x[2])) * isy;
         const double eyy = (dv.y[0] + uc * (dv.y[1] + uc * dv.y[2])) * isy;
         const double a = std::sqrt(ex * ex + exy * exy), b = std::sqrt(ey * ey + eyy * eyy);
-        int level, n, m;
-        choose(
-            a, b,
-            [&] {
-                Vec3 d;
-                Jacobian jo;
-                if (!to_.directionAndJacobian({i + 0.5, j + 0.5}, &d, &jo))
-                    return std::pair<double, double>(0.0, 0.0);
-                return directionExtents(d, jo);
-            },
-            1, &level, &n, &m);
+        int level = 0, n = 1, m = 1;  // bilinear: one tap at the centre, level 0
+        if (opt_.filter == Filter::Area)
+            choose(
+                a, b,
+                [&] {
+                    Vec3 d;
+                    Jacobian jo;
+                    if (!to_.directionAndJacobian({i + 0.5, j + 0.5}, &d, &jo))
+                        return std::pair<double, double>(0.0, 0.0);
+                    return directionExtents(d, jo);
+                },
+                1, &level, &n, &m);
         if (level > 0 && !scaledLevels_) return false;
         if (fit.bound > bendTolerance(std::min(a, b), 1 << level)) return false;
         const double inv = 1.0 / (1 << level);

@@ -273,27 +273,31 @@ TEST(Resample, RejectsAnImageThatDoesNotMatchItsLayout) {
 }
 
 TEST(Resample, InterpolatedMapAgreesWithTheExactMap) {
-    // The default area filter interpolates the map output -> source over cells where its
-    // measured error is under a twentieth of a texel; exactMap evaluates every tap. On
+    // The area and bilinear filters interpolate the map output -> source over cells where
+    // its measured error is under a twentieth of a texel; exactMap evaluates every tap. On
     // smooth inputs the two must agree far inside the accuracy the tests above ask for,
     // for every pair, including the singular rims of the circular layouts.
     Environment env = vmfEnv();
-    double worst = 0;
-    std::string worstPair;
-    for (const LayoutSpec& ss : comparableSpecs()) {
-        auto from = makeLayout(ss);
-        Image src = rasterize(env, *from, 2);
-        for (const LayoutSpec& ds : comparableSpecs()) {
-            auto to = makeLayout(ds);
-            ResampleOptions exact;
-            exact.exactMap = true;
-            const ResampleResult a = resample(src, *from, *to),
-                                 b = resample(src, *from, *to, exact);
-            const double e = relRmse(a.image, b.image, *to);
-            EXPECT_LT(e, 2e-3) << ss.describe() << " -> " << ds.describe();
-            if (e > worst) worst = e, worstPair = ss.describe() + " -> " + ds.describe();
+    for (Filter f : {Filter::Area, Filter::Bilinear}) {
+        double worst = 0;
+        std::string worstPair;
+        for (const LayoutSpec& ss : comparableSpecs()) {
+            auto from = makeLayout(ss);
+            Image src = rasterize(env, *from, 2);
+            for (const LayoutSpec& ds : comparableSpecs()) {
+                auto to = makeLayout(ds);
+                ResampleOptions fitted, exact;
+                fitted.filter = exact.filter = f;
+                exact.exactMap = true;
+                const ResampleResult a = resample(src, *from, *to, fitted),
+                                     b = resample(src, *from, *to, exact);
+                const double e = relRmse(a.image, b.image, *to);
+                EXPECT_LT(e, 2e-3)
+                    << filterName(f) << ": " << ss.describe() << " -> " << ds.describe();
+                if (e > worst) worst = e, worstPair = ss.describe() + " -> " + ds.describe();
+            }
         }
+        std::printf("[resample] %s, interpolated vs exact map: worst rel. RMSE %.2e (%s)\n",
+                    filterName(f), worst, worstPair.c_str());
     }
-    std::printf("[resample] interpolated vs exact map: worst rel. RMSE %.2e (%s)\n", worst,
-                worstPair.c_str());
 }

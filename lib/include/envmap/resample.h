@@ -23,9 +23,10 @@ struct ResampleOptions {
     Filter filter = Filter::Area;
     int threads = 0;             // 0 = all hardware threads
     int maxSamplesPerAxis = 16;  // caps anisotropic footprints (the level rises instead)
-    // The area filter evaluates the map output -> source exactly on a sparse grid and
-    // interpolates it where the interpolation is measured to be accurate (resample.cpp).
-    // true evaluates every texel and tap exactly: a reference, about 2.5x slower.
+    // The area and bilinear filters evaluate the map output -> source exactly on a sparse
+    // grid and interpolate it where the interpolation is measured to be accurate
+    // (resample.cpp). true evaluates every texel and tap exactly: a reference, about 2.5x
+    // slower.
     bool exactMap = false;
     // Called with the fraction of output rows done, from worker threads (serialize inside).
     std::function<void(double)> progress;
