@@ -246,6 +246,10 @@ void addCompareOptions(CLI::App* c, CompareArgs& a) {
     c->add_flag("--force", a.force, "replace an existing --diff output");
 }
 
+DifferenceOutput differenceOutput(const CompareArgs& a) {
+    return {a.diff, a.diffWidth, a.force};
+}
+
 CompareOptions compareOptions(const CompareArgs& a) {
     CompareOptions o;
     o.gridSize = a.grid;
@@ -491,9 +495,7 @@ int main(int argc, char** argv) {
             o.hintsA = parseLayoutHints(cmp.fromA, "", "");
             o.hintsB = parseLayoutHints(cmp.fromB, "", "");
             o.compare = compareOptions(cmp);
-            o.diffPath = cmp.diff;
-            o.diffWidth = cmp.diffWidth;
-            o.overwrite = cmp.force;
+            o.difference = differenceOutput(cmp);
             return printComparison(compareFiles(o), cmp);
         }
         if (*rtc) {
@@ -507,9 +509,7 @@ int main(int argc, char** argv) {
             o.arrangement = parseOption<CubeArrangement>("--arrangement", rt.arrangement,
                                                          parseArrangement, arrangementNames());
             o.compare = compareOptions(rt);
-            o.diffPath = rt.diff;
-            o.diffWidth = rt.diffWidth;
-            o.overwrite = rt.force;
+            o.difference = differenceOutput(rt);
             return printComparison(roundTripFile(o), rt);
         }
         if (*g) {

@@ -198,10 +198,10 @@ int matchingLayoutSize(LayoutKind kind, const LayoutAnalysis& ref, MatchCriterio
     double r;
     for (int guard = 0; guard < 64; ++guard, ++n)
         if (fits(n, &r) && r <= target) break;
-    for (int guard = 0; guard < 64 && n > 1; ++guard) {
-        int m = n - 1;
-        while (m > 1 && !fits(m, &r)) --m;
-        if (!(fits(m, &r) && r <= target)) break;
+    // Step down while a smaller size the layout takes still holds.
+    for (int m = n - 1, guard = 0; m >= 1 && guard < 64; --m, ++guard) {
+        if (!fits(m, &r)) continue;
+        if (r > target) break;
         n = m;
     }
     return n;

@@ -115,15 +115,14 @@ Image readLinear(const std::string& path, const LayoutHints& hints, Detection* d
     return readLinearEnvironment(path, hints, 0, "", "", det, &info);
 }
 
-void writeDifference(const Comparison& c, const std::string& path, int width, bool overwrite,
-                     int threads) {
-    if (path.empty()) return;
-    Image diff = differenceLatLong(c, width, threads);
-    tagLayout(diff, LayoutSpec::withSize(LayoutKind::LatLong, width / 2));
+void writeDifference(const Comparison& c, const DifferenceOutput& d, int threads) {
+    if (d.path.empty()) return;
+    Image diff = differenceLatLong(c, d.width, threads);
+    tagLayout(diff, LayoutSpec::withSize(LayoutKind::LatLong, d.width / 2));
     WriteOptions wo;
     wo.type = PixelType::Float;
-    wo.overwrite = overwrite;
-    writeImage(path, diff, wo);
+    wo.overwrite = d.overwrite;
+    writeImage(d.path, diff, wo);
 }
 
 }  // namespace
@@ -134,7 +133,7 @@ Comparison compareFiles(const CompareFilesOptions& o) {
     const Image b = readLinear(o.b, o.hintsB, &db);
     auto la = makeLayout(da.spec), lb = makeLayout(db.spec);
     Comparison c = compareMaps(a, *la, b, *lb, o.compare);
-    writeDifference(c, o.diffPath, o.diffWidth, o.overwrite, o.compare.threads);
+    writeDifference(c, o.difference, o.compare.threads);
     return c;
 }
 
@@ -145,7 +144,7 @@ Comparison roundTripFile(const RoundTripOptions& o) {
     const int size = o.size > 0 ? o.size : matchingSize(*L, o.via);
     Comparison c = roundTrip(
         img, *L, LayoutSpec::withSize(o.via, size, o.convention, o.arrangement), o.compare);
-    writeDifference(c, o.diffPath, o.diffWidth, o.overwrite, o.compare.threads);
+    writeDifference(c, o.difference, o.compare.threads);
     return c;
 }
 

@@ -79,10 +79,9 @@ void secantFootprint(const Layout& from, Vec3 d, const Jacobian& chords, double*
     *b = len[1];
 }
 
-// A point of the output grid, evaluated with the formula of its cell's chart: direction,
-// the output's area element (0: outside the valid region) and source position at level 0.
+// A point of the output grid, evaluated with the formula of its cell's chart: its source
+// position at level 0 and the output's area element there (0: outside the valid region).
 struct Point {
-    Vec3 d;
     Vec2 p;
     double area = 0;
 };
@@ -94,8 +93,7 @@ struct Quadratic {
     explicit Quadratic(double t)
         : w0(2 * (t - 0.5) * (t - 1)), w1(-4 * t * (t - 1)), w2(2 * t * (t - 0.5)) {}
     Point operator()(const Point& a, const Point& b, const Point& c) const {
-        return {w0 * a.d + w1 * b.d + w2 * c.d,
-                {w0 * a.p.x + w1 * b.p.x + w2 * c.p.x, w0 * a.p.y + w1 * b.p.y + w2 * c.p.y},
+        return {{w0 * a.p.x + w1 * b.p.x + w2 * c.p.x, w0 * a.p.y + w1 * b.p.y + w2 * c.p.y},
                 w0 * a.area + w1 * b.area + w2 * c.area};
     }
 };
@@ -225,8 +223,9 @@ class Resampler {
   private:
     Point point(double x, double y, int chart) const {
         Point q;
-        q.area = to_.tap({x, y}, chart, &q.d);
-        if (q.area > 0) q.p = from_.lookupPosition(q.d);
+        Vec3 d;
+        q.area = to_.tap({x, y}, chart, &d);
+        if (q.area > 0) q.p = from_.lookupPosition(d);
         return q;
     }
 

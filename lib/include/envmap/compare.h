@@ -54,13 +54,18 @@ Image differenceLatLong(const Comparison& c, int width, int threads = 0);
 
 // `envmap compare A B` and `envmap roundtrip FILE --via LAYOUT`: files in, a comparison
 // out, and optionally the difference (B - A) written as a lat-long EXR.
+// Where to write the difference (B - A) as a float lat-long EXR.
+struct DifferenceOutput {
+    std::string path;  // "" = none
+    int width = 1024;
+    bool overwrite = false;
+};
+
 struct CompareFilesOptions {
     std::string a, b;
     LayoutHints hintsA, hintsB;
     CompareOptions compare;
-    std::string diffPath;  // "" = none
-    int diffWidth = 1024;
-    bool overwrite = false;
+    DifferenceOutput difference;
 };
 Comparison compareFiles(const CompareFilesOptions& options);
 
@@ -72,9 +77,7 @@ struct RoundTripOptions {
     Convention convention = Convention::GL;
     CubeArrangement arrangement = CubeArrangement::HCross;
     CompareOptions compare;
-    std::string diffPath;
-    int diffWidth = 1024;
-    bool overwrite = false;
+    DifferenceOutput difference;
 };
 Comparison roundTripFile(const RoundTripOptions& options);
 
