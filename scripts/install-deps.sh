@@ -8,15 +8,25 @@ pkgs=(build-essential cmake pkg-config git
       libopenimageio-dev libopenexr-dev libimath-dev libopencolorio-dev
       libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
       fonts-dejavu-core)
-[[ "${1:-}" == "--browser" ]] && pkgs+=(chromium)
 missing=()
 for p in "${pkgs[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-if ((${#missing[@]})); then
-    echo "envmap: installing ${missing[*]}" >&2
-    SUDO=""
-    [[ $(id -u) -ne 0 ]] && SUDO="sudo"
+# The browser with its recommended packages (fonts, Mesa), as the report test was run.
+browser=()
+if [[ "${1:-}" == "--browser" ]]; then
+    dpkg-query -W -f='${Status}' chromium 2>/dev/null | grep -q "install ok installed" ||
+        browser=(chromium)
+fi
+SUDO=""
+[[ $(id -u) -ne 0 ]] && SUDO="sudo"
+if ((${#missing[@]} + ${#browser[@]})); then
+    echo "envmap: installing ${missing[*]} ${browser[*]}" >&2
     $SUDO apt-get update -qq
+fi
+if ((${#missing[@]})); then
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+if ((${#browser[@]})); then
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${browser[@]}" >/dev/null
 fi
