@@ -15,12 +15,7 @@ void writeHeatmap(const std::string& path, const Image& values, const std::strin
                   bool overwrite) {
     HeatmapOptions ho;
     ho.title = title;
-    Image img = renderHeatmap(values, ho);
-    img.metadata["oiio:ColorSpace"] = "sRGB";
-    WriteOptions wo;
-    wo.type = PixelType::UInt8;
-    wo.overwrite = overwrite;
-    writeImage(path, img, wo);
+    envmap::writeHeatmap(path, values, ho, overwrite);
 }
 
 std::string title(Quantity q, const LayoutSpec& s) {

@@ -2,6 +2,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <envmap/error.h>
 #include <envmap/heatmap.h>
+#include <envmap/image_io.h>
 
 #include <algorithm>
 #include <cmath>
@@ -125,6 +126,16 @@ Image renderHeatmap(const Image& values, const HeatmapOptions& o) {
         text(buf, bx + barW + 8, std::clamp(y + 5, 14, H - 4), label(value), 13);
     }
     return img;
+}
+
+void writeHeatmap(const std::string& path, const Image& values, const HeatmapOptions& o,
+                  bool overwrite) {
+    Image img = renderHeatmap(values, o);
+    img.metadata["oiio:ColorSpace"] = "sRGB";
+    WriteOptions wo;
+    wo.type = PixelType::UInt8;
+    wo.overwrite = overwrite;
+    writeImage(path, img, wo);
 }
 
 }  // namespace envmap

@@ -110,12 +110,7 @@ void writePicture(const std::string& dir, const std::string& name, const Image& 
     HeatmapOptions ho;
     ho.title = title;
     ho.maxSide = 640;
-    Image img = renderHeatmap(values, ho);
-    img.metadata["oiio:ColorSpace"] = "sRGB";
-    WriteOptions wo;
-    wo.type = PixelType::UInt8;
-    wo.overwrite = true;
-    writeImage((fs::path(dir) / name).string(), img, wo);
+    writeHeatmap((fs::path(dir) / name).string(), values, ho, true);
 }
 
 }  // namespace

@@ -86,25 +86,6 @@ struct Point {
     double area = 0;
 };
 
-// Quadratic Lagrange weights on the nodes 0, 1/2, 1 at t.
-struct Quadratic {
-    double w0 = 1, w1 = 0, w2 = 0;
-    Quadratic() = default;
-    explicit Quadratic(double t)
-        : w0(2 * (t - 0.5) * (t - 1)), w1(-4 * t * (t - 1)), w2(2 * t * (t - 0.5)) {}
-    Point operator()(const Point& a, const Point& b, const Point& c) const {
-        return {{w0 * a.p.x + w1 * b.p.x + w2 * c.p.x, w0 * a.p.y + w1 * b.p.y + w2 * c.p.y},
-                w0 * a.area + w1 * b.area + w2 * c.area};
-    }
-};
-
-// The biquadratic interpolant of a 3x3 grid of points g[v][u] at (u, v) in [0, 1]^2.
-Point biquadratic(const Point (&g)[3][3], double u, double v) {
-    const Quadratic qu(u), qv(v);
-    return qv(qu(g[0][0], g[0][1], g[0][2]), qu(g[1][0], g[1][1], g[1][2]),
-              qu(g[2][0], g[2][1], g[2][2]));
-}
-
 // A quadratic a + b t + c t^2 in each of source x, source y and the output's area element:
 // the cell's fit along one row (fixed v), as a function of u.
 struct RowCurve {
@@ -154,6 +135,11 @@ struct CellFit {
             for (int pu = 0; pu < 3; ++pu)
                 dst[comp][pu] = c[comp][0][pu] + v * (c[comp][1][pu] + v * c[comp][2][pu]);
         return r;
+    }
+    // The fit's source position at (u, v).
+    Vec2 at(double u, double v) const {
+        const RowCurve r = row(v);
+        return {r.x[0] + u * (r.x[1] + u * r.x[2]), r.y[0] + u * (r.y[1] + u * r.y[2])};
     }
     // d/dv of row(v).
     RowCurve rowDerivative(double v) const {
@@ -237,8 +223,8 @@ class Resampler {
     // leading x^3 and y^3 terms' errors peak near quarter points, and the four see each
     // quadrant, which matters where the map is not polynomial (near a singular rim). Where
     // the cell lies in one output chart, every point is valid and the bound is small
-    // enough, every texel's corners are interpolated. Otherwise the cell is split, down to
-    // single texels, and what still fails takes the exact path texel by texel.
+    // enough, every texel's taps are placed on the fit (fastTexel). Otherwise the cell is
+    // split, down to single texels, and what still fails takes the exact path.
     void cell(Image& out, int x0, int y0, int sx, int sy, float* sample, double* acc) const {
         const int ch = to_.chart({x0 + 0.5, y0 + 0.5});
         bool ok = ch >= 0 && to_.chart({x0 + sx - 0.5, y0 + 0.5}) == ch &&
@@ -283,10 +269,9 @@ class Resampler {
             for (double v : {0.25, 0.75})
                 for (double u : {0.25, 0.75}) {
                     const Point exact = point(x0 + u * sx, y0 + v * sy, ch);
-                    const Point f = biquadratic(g, u, v);
+                    const Vec2 f = fit.at(u, v);
                     ok = ok && exact.area > 0;
-                    fit.bound =
-                        std::max(fit.bound, std::hypot(exact.p.x - f.p.x, exact.p.y - f.p.y));
+                    fit.bound = std::max(fit.bound, std::hypot(exact.p.x - f.x, exact.p.y - f.y));
                 }
             const double margin = (bendX + bendY) / 8 + fit.bound;
             fit.xmin -= margin, fit.ymin -= margin, fit.xmax += margin, fit.ymax += margin;

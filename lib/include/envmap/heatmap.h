@@ -23,6 +23,10 @@ struct HeatmapOptions {
 // is drawn dark grey.
 Image renderHeatmap(const Image& values, const HeatmapOptions& options);
 
+// renderHeatmap, written as an 8-bit sRGB PNG (temporary name, renamed when complete).
+void writeHeatmap(const std::string& path, const Image& values, const HeatmapOptions& options,
+                  bool overwrite);
+
 // The colour of t in [0, 1] on the ramp (a 10-point sampling of matplotlib's viridis).
 void heatColour(double t, float* rgb);
 
