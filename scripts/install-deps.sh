@@ -7,7 +7,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config git
       libopenimageio-dev libopenexr-dev libimath-dev libopencolorio-dev
       libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
-      fonts-dejavu-core)
+      libtinyobjloader-dev fonts-dejavu-core)
 missing=()
 for p in "${pkgs[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

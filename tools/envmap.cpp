@@ -7,6 +7,7 @@
 #include <envmap/error.h>
 #include <envmap/generate.h>
 #include <envmap/info.h>
+#include <envmap/render_args.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -24,8 +25,8 @@ namespace {
 // A progress bar on stderr, only on a terminal and only once the work has run a second.
 class Progress {
   public:
-    explicit Progress(bool enabled)
-        : enabled_(enabled && isatty(2)), start_(std::chrono::steady_clock::now()) {}
+    explicit Progress(bool enabled, const char* what = "resampling")
+        : enabled_(enabled && isatty(2)), what_(what), start_(std::chrono::steady_clock::now()) {}
     void operator()(double f) {
         if (!enabled_) return;
         std::lock_guard<std::mutex> lock(m_);
@@ -34,7 +35,7 @@ class Progress {
         if (t < 1.0 || (f < 1.0 && t - last_ < 0.1)) return;
         last_ = t;
         const int w = 30, n = static_cast<int>(f * w);
-        std::fprintf(stderr, "\r  resampling [%s%s] %3d%%", std::string(n, '#').c_str(),
+        std::fprintf(stderr, "\r  %s [%s%s] %3d%%", what_, std::string(n, '#').c_str(),
                      std::string(w - n, ' ').c_str(), static_cast<int>(f * 100));
         shown_ = true;
     }
@@ -44,6 +45,7 @@ class Progress {
 
   private:
     bool enabled_, shown_ = false;
+    const char* what_;
     double last_ = 0;
     std::mutex m_;
     std::chrono::steady_clock::time_point start_;
@@ -90,6 +92,8 @@ void addConvertOptions(CLI::App* c, CliConvertArgs& a, bool cube, bool latlong, 
     c->add_option("--format", a.format, "output pixel type: auto, half, float, uint8, uint16");
     c->add_option("--compression", a.compression,
                   "EXR compression: none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab");
+    c->add_option("--tonemap", a.toneMap,
+                  "8/16-bit outputs: none (default: clip at 1), clamp, reinhard, filmic");
     c->add_option("--nan", a.nan, "non-finite input texels: keep (default), zero, neighbors");
     c->add_option("--colorspace-in", a.colourIn,
                   "input colour space (OpenColorIO), converted to scene_linear");
@@ -143,6 +147,96 @@ int runConvert(LayoutKind to, const CliConvertArgs& a) {
                     r.secondsResample, r.secondsWrite);
     }
     for (const auto& out : r.outputs) std::printf("%s\n", out.c_str());
+    return 0;
+}
+
+// render and to-perspective: the library's RenderArgs plus what only the command line prints.
+struct CliRenderArgs : RenderArgs {
+    bool verbose = false, quiet = false, json = false;
+};
+
+void addRenderOptions(CLI::App* c, CliRenderArgs& a, bool perspective) {
+    c->add_option("INPUT", a.input, "environment map, any layout")->required();
+    c->add_option("OUTPUT", a.output, "image: .png/.jpg (tone-mapped, sRGB) or .exr/.hdr/.tif")
+        ->required();
+    c->add_option("--from", a.from,
+                  "input layout, overriding detection: " + joinNames(layoutNameList()));
+    c->add_option("--from-convention", a.fromConvention, "input convention: gl, openexr, zup");
+    c->add_option("--from-arrangement", a.fromArrangement, "input cube arrangement");
+    if (perspective) {
+        c->add_option("--yaw", a.yaw,
+                      "view direction: degrees about +Y (0 looks along -Z, 90 "
+                      "toward -X, 180 at the lat-long centre +Z)");
+        c->add_option("--pitch", a.pitch, "degrees up from the horizon");
+        c->add_option("--roll", a.roll, "degrees about the view direction");
+        c->add_option("--fov", a.fov, "horizontal field of view in degrees (default 90)");
+    } else {
+        c->add_option("--object", a.object, "sphere (default), torus, cube, none");
+        c->add_option("--mesh", a.mesh, "a triangle mesh (OBJ), fitted into the unit sphere");
+        c->add_option("--mirror-plane", a.mirrorPlane,
+                      "a planar mirror a,b,c,d: the plane a x + b y + c z + d = 0");
+        c->add_flag("--mirror-floor", a.mirrorFloor, "a mirror floor under the object (y = -1)");
+        c->add_option("--eye", a.eye, "camera position x,y,z (default 0,1,4)");
+        c->add_option("--target", a.target, "point looked at (default 0,0,0)");
+        c->add_option("--up", a.up, "camera up vector (default 0,1,0)");
+        c->add_option("--fov", a.fov, "horizontal field of view in degrees (default 40)");
+        c->add_option("--samples", a.samples, "rays per pixel along each axis (default 3: 9 rays)");
+        c->add_option("--bounces", a.bounces, "most mirror bounces per ray (default 8)");
+        c->add_flag("--no-bg", a.noBackground,
+                    "no environment behind the object: alpha 0 there (RGBA output)");
+    }
+    c->add_option("--size", a.size, "image size: N or WxH (default 512)");
+    c->add_option("--rotate", a.rotate, "rotate the environment: yaw,pitch,roll in degrees");
+    c->add_flag("--flip", a.flip, "mirror the environment");
+    c->add_option("--exposure", a.exposure, "exposure change in stops");
+    c->add_option("--tonemap", a.toneMap,
+                  perspective ? "8/16-bit outputs: none (default), clamp, reinhard, filmic"
+                              : "8/16-bit outputs: filmic (default), reinhard, clamp, none; "
+                                "float outputs stay linear unless given");
+    c->add_option("--filter", a.filter, "area (default), gaussian, bilinear, nearest");
+    c->add_option("--threads", a.threads, "worker threads (default: all cores)");
+    c->add_option("--format", a.format, "output pixel type: auto, half, float, uint8, uint16");
+    c->add_option("--compression", a.compression, "EXR compression");
+    c->add_option("--nan", a.nan, "non-finite input texels: zero (default), keep, neighbors");
+    c->add_option("--colorspace-in", a.colourIn, "input colour space (OpenColorIO)");
+    c->add_option("--colorspace-out", a.colourOut, "output colour space (OpenColorIO)");
+    c->add_option("--ocio-config", a.ocioConfig, "OpenColorIO config file (default: $OCIO)");
+    c->add_option("--max-memory", a.maxMemory, "memory budget for one image, e.g. 2G");
+    c->add_flag("--force", a.force, "replace an existing output");
+    c->add_flag("-v,--verbose", a.verbose, "print the input layout and timings");
+    c->add_flag("-q,--quiet", a.quiet, "print nothing but errors");
+    c->add_flag("--json", a.json, "print the report as JSON on stdout");
+}
+
+int runRender(const CliRenderArgs& a, bool perspective) {
+    RenderOptions o = perspective ? toPerspectiveOptions(a) : toRenderOptions(a);
+    Progress progress(!a.quiet && !a.json, "rendering");
+    o.settings.progress = [&progress](double f) { progress(f); };
+    const RenderReport r = renderFile(o);
+    if (a.json) {
+        nlohmann::ordered_json j;
+        j["input"] = a.input;
+        j["from"] = r.source.spec.describe();
+        j["detected_by"] = r.source.reason;
+        j["output"] = a.output;
+        j["output_type"] = pixelTypeName(r.outputType);
+        j["tonemap"] = toneMapName(r.toneMap);
+        j["size"] = {o.camera.width, o.camera.height};
+        j["seconds"] = {
+            {"read", r.secondsRead}, {"render", r.secondsRender}, {"write", r.secondsWrite}};
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    if (a.quiet) return 0;
+    if (a.verbose) {
+        std::printf("%s: %s [%s]\n", a.input.c_str(), r.source.spec.describe().c_str(),
+                    r.source.reason.c_str());
+        std::printf("  -> %dx%d %s, tone map %s\n", o.camera.width, o.camera.height,
+                    pixelTypeName(r.outputType), toneMapName(r.toneMap));
+        std::printf("  read %.3f s, render %.3f s, write %.3f s\n", r.secondsRead, r.secondsRender,
+                    r.secondsWrite);
+    }
+    std::printf("%s\n", a.output.c_str());
     return 0;
 }
 
@@ -373,6 +467,16 @@ int main(int argc, char** argv) {
         subs.push_back(c);
     }
 
+    CliRenderArgs ra;
+    auto* rc = app.add_subcommand(
+        "render", "render a perfectly reflective sphere, torus, cube or mesh lit by the map");
+    addRenderOptions(rc, ra, false);
+    CliRenderArgs pa;
+    pa.fov = 90;
+    auto* pc = app.add_subcommand("to-perspective",
+                                  "extract a rectilinear (pinhole camera) view in any direction");
+    addRenderOptions(pc, pa, true);
+
     AnalyzeArgs an;
     auto* anc = app.add_subcommand(
         "analyze", "texel solid angle, angular resolution and anisotropy of a layout or a file");
@@ -486,6 +590,8 @@ int main(int argc, char** argv) {
         }
         for (size_t k = 0; k < subs.size(); ++k)
             if (*subs[k]) return runConvert(targets[k].kind, args[k]);
+        if (*rc) return runRender(ra, false);
+        if (*pc) return runRender(pa, true);
         if (*anc) return runAnalyze(an);
         if (*bc) return runBatchCommand(ba);
         if (*cmpc) {

@@ -1,6 +1,7 @@
 #include <envmap/colour.h>
 #include <envmap/convert.h>
 #include <envmap/error.h>
+#include <envmap/parallel.h>
 
 #include <chrono>
 #include <cmath>
@@ -57,6 +58,52 @@ std::vector<std::string> expandOutputs(const std::string& out, LayoutKind kind) 
 }
 
 }  // namespace
+
+void checkOutputPaths(const std::vector<std::string>& outputs, const std::string& input,
+                      bool overwrite) {
+    for (const auto& out : outputs) {
+        if (sameFile(out, input) || out == input)
+            throw Error(ErrorKind::Usage,
+                        out + ": is the input; envmap never overwrites its input");
+        if (!overwrite && fs::exists(out))
+            throw Error(ErrorKind::Output, out + ": exists (use --force to replace it)");
+    }
+}
+
+PixelType encodeOutputColour(Image& out, const std::string& path, const WriteOptions& wo,
+                             const std::string& colourspaceOut, const std::string& ocioConfig,
+                             bool integerInput, std::optional<ToneMap> tone) {
+    const PixelType type = resolveOutputType(path, out, wo);
+    const bool integer = type == PixelType::UInt8 || type == PixelType::UInt16;
+    const ToneMap t = tone.value_or(ToneMap::None);
+    if (t != ToneMap::None) {
+        // Curves apply to colour, not to colour times coverage: unpremultiply first, and
+        // integer files (PNG) then keep the straight alpha as written.
+        const int a = out.alphaChannel();
+        parallelFor(out.height, 0, [&](int j) {
+            for (int i = 0; i < out.width; ++i) {
+                float* p = out.at(i, j);
+                const float al = a >= 0 ? p[a] : 1.0f;
+                if (a >= 0 && al > 0 && al < 1)
+                    for (int k = 0; k < 3; ++k) p[k] /= al;
+                toneMapRgb(t, p);
+                if (a >= 0 && !integer)
+                    for (int k = 0; k < 3; ++k) p[k] *= al;
+            }
+        });
+        if (a >= 0 && integer) out.metadata["oiio:UnassociatedAlpha"] = "1";
+    }
+    if (!colourspaceOut.empty()) {
+        convertColourSpace(out, "scene_linear", colourspaceOut, ocioConfig);
+        out.metadata["oiio:ColorSpace"] = colourspaceOut;
+    } else if (integer) {
+        linearToSrgb(out);
+        out.metadata["oiio:ColorSpace"] = "sRGB";
+    } else if (integerInput) {
+        out.metadata["oiio:ColorSpace"] = "linear";
+    }
+    return type;
+}
 
 int matchingSize(const Layout& from, LayoutKind to) {
     const int ref = 1024;
@@ -146,13 +193,7 @@ ConvertReport convertFile(const ConvertOptions& o) {
     if (o.size < 0) throw Error(ErrorKind::Usage, "--size must be positive");
 
     const auto outputs = expandOutputs(o.output, o.to);
-    for (const auto& out : outputs) {
-        if (sameFile(out, o.input) || out == o.input)
-            throw Error(ErrorKind::Usage,
-                        out + ": is the input; envmap never overwrites its input");
-        if (!o.write.overwrite && fs::exists(out))
-            throw Error(ErrorKind::Output, out + ": exists (use --force to replace it)");
-    }
+    checkOutputPaths(outputs, o.input, o.write.overwrite);
 
     // Colour: to scene-linear before any filtering.
     Image src = readLinearEnvironment(o.input, o.from, o.maxBytes, o.colourspaceIn, o.ocioConfig,
@@ -203,16 +244,8 @@ ConvertReport convertFile(const ConvertOptions& o) {
     for (const auto& [k, v] : o.metadata) out.metadata[k] = v;
     WriteOptions wo = o.write;
     wo.sourceType = rep.inputInfo.type;
-    rep.outputType = resolveOutputType(outputs[0], out, wo);
-    if (!o.colourspaceOut.empty()) {
-        convertColourSpace(out, "scene_linear", o.colourspaceOut, o.ocioConfig);
-        out.metadata["oiio:ColorSpace"] = o.colourspaceOut;
-    } else if (rep.outputType == PixelType::UInt8 || rep.outputType == PixelType::UInt16) {
-        linearToSrgb(out);
-        out.metadata["oiio:ColorSpace"] = "sRGB";
-    } else if (integerInput) {
-        out.metadata["oiio:ColorSpace"] = "linear";
-    }
+    rep.outputType = encodeOutputColour(out, outputs[0], wo, o.colourspaceOut, o.ocioConfig,
+                                        integerInput, o.toneMap);
 
     auto t2 = std::chrono::steady_clock::now();
     if (o.to == LayoutKind::Cube && isFacePattern(o.output))

@@ -1,6 +1,7 @@
 #include <envmap/convert_args.h>
 #include <envmap/error.h>
 
+#include <cmath>
 #include <sstream>
 
 namespace envmap {
@@ -16,23 +17,37 @@ Orientation parseRotation(const std::string& s, bool flip, const std::string& op
     Orientation o;
     o.flip = flip;
     if (s.empty()) return o;
-    double v[3] = {0, 0, 0};
-    std::stringstream ss(s);
-    std::string part;
-    int n = 0;
-    while (std::getline(ss, part, ',')) {
-        if (n >= 3) throw Error(ErrorKind::Usage, option + " takes yaw,pitch,roll");
-        try {
-            v[n++] = std::stod(part);
-        } catch (...) {
-            throw Error(ErrorKind::Usage, option + ": '" + part + "' is not a number");
-        }
-    }
-    o.yawDeg = v[0], o.pitchDeg = v[1], o.rollDeg = v[2];
+    const std::vector<double> v = parseNumberList(s, 1, 3, option, "yaw,pitch,roll");
+    o.yawDeg = v[0];
+    o.pitchDeg = v.size() > 1 ? v[1] : 0;
+    o.rollDeg = v.size() > 2 ? v[2] : 0;
     return o;
 }
 
 }  // namespace
+
+std::vector<double> parseNumberList(const std::string& s, size_t minCount, size_t maxCount,
+                                    const std::string& option, const std::string& form) {
+    std::vector<double> v;
+    std::stringstream ss(s);
+    std::string part;
+    while (std::getline(ss, part, ',')) {
+        size_t used = 0;
+        double x = 0;
+        try {
+            x = std::stod(part, &used);
+        } catch (...) {
+            used = 0;
+        }
+        if (used == 0 || part.find_first_not_of(" \t", used) != std::string::npos ||
+            !std::isfinite(x))
+            throw Error(ErrorKind::Usage, option + ": '" + part + "' is not a number");
+        v.push_back(x);
+    }
+    if (v.size() < minCount || v.size() > maxCount)
+        throw Error(ErrorKind::Usage, option + " takes " + form + " (got '" + s + "')");
+    return v;
+}
 
 const std::vector<std::string>& conventionNames() {
     static const std::vector<std::string> v = {"gl", "openexr", "zup"};
@@ -49,6 +64,11 @@ const std::vector<std::string>& filterNames() {
 }
 const std::vector<std::string>& pixelTypeNames() {
     static const std::vector<std::string> v = {"auto", "half", "float", "uint8", "uint16"};
+    return v;
+}
+
+const std::vector<std::string>& toneMapNames() {
+    static const std::vector<std::string> v = {"none", "clamp", "reinhard", "filmic"};
     return v;
 }
 
@@ -133,6 +153,8 @@ ConvertOptions toConvertOptions(LayoutKind to, const ConvertArgs& a, const std::
         parseOrThrow<PixelType>(p + "format", a.format, parsePixelType, pixelTypeNames());
     o.write.compression = a.compression;
     o.write.overwrite = a.force;
+    if (!a.toneMap.empty())
+        o.toneMap = parseOrThrow<ToneMap>(p + "tonemap", a.toneMap, parseToneMap, toneMapNames());
     if (!a.maxMemory.empty()) o.maxBytes = parseByteSize(a.maxMemory, p + "max-memory");
     return o;
 }

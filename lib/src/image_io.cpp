@@ -360,6 +360,8 @@ std::string writeTemp(const std::string& path, const Image& img, const WriteOpti
         else
             spec.attribute(k, v);
     }
+    // Straight (not premultiplied) colour in the buffer: OpenImageIO must not divide again.
+    if (img.metadata.count("oiio:UnassociatedAlpha")) spec.attribute("oiio:UnassociatedAlpha", 1);
     if (!opt.compression.empty()) spec.attribute("compression", opt.compression);
     *slot = registerTemp(tmp);
     auto fail = [&](const std::string& why) {

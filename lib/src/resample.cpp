@@ -8,12 +8,15 @@
 #include <atomic>
 #include <cmath>
 
+#include "footprint.h"
+
 namespace envmap {
 namespace {
 
-// Taps at most one level texel apart, with a quarter-texel allowance so that footprints
-// barely above a texel (the common case of a same-resolution conversion) take one tap.
-constexpr double kTapSpacing = 1.0, kTapSlack = 0.25;
+using detail::ceilCount;
+using detail::footprint;
+using detail::secantFootprint;
+
 // Output cells: kCell x kCell texels whose map into the source is interpolated from a few
 // exact points where that is accurate (see Resampler::cell). A work item is a row of cells.
 constexpr int kCell = 16;
@@ -30,53 +33,6 @@ constexpr double kMaxBend = 0.05;
 // read at a level of texel size `scale` source pixels.
 double bendTolerance(double lmin, double scale) {
     return kMaxBend * std::min(lmin, scale);
-}
-
-// ceil(x) as an int for x already clamped to [.., maxLen]; a plain conversion, as std::ceil
-// is a library call without SSE4.1.
-int ceilCount(double x) {
-    if (!(x > 0)) return 0;
-    const int k = static_cast<int>(x);
-    return k < x ? k + 1 : k;
-}
-
-// Source-pixel lengths of the output texel's two edges: columns of
-// F = (Js^T Js)^-1 Js^T Jo. Degenerate source Jacobians (a lat-long pole, a disc rim)
-// give an unbounded footprint, which the caller clamps.
-void footprint(const Jacobian& js, const Jacobian& jo, double* a, double* b) {
-    const double g11 = dot(js.dx, js.dx), g12 = dot(js.dx, js.dy), g22 = dot(js.dy, js.dy);
-    const double det = g11 * g22 - g12 * g12;
-    if (!(det > 1e-300)) {
-        *a = *b = HUGE_VAL;
-        return;
-    }
-    auto column = [&](Vec3 t) {
-        const double r1 = dot(js.dx, t), r2 = dot(js.dy, t);
-        const double x = (g22 * r1 - g12 * r2) / det, y = (g11 * r2 - g12 * r1) / det;
-        return std::sqrt(x * x + y * y);
-    };
-    *a = column(jo.dx);
-    *b = column(jo.dy);
-}
-
-// Where the first-order footprint is large (heavy minification, or a source rim where the
-// source Jacobian is singular, as at the angular map's -Z rim), measure it instead by the
-// source positions of the output texel's chord ends, when they lie in one source chart
-// and do not straddle a wrap.
-void secantFootprint(const Layout& from, Vec3 d, const Jacobian& chords, double* a, double* b) {
-    const Vec2 p = from.position(d);
-    const int c = from.chart(p);
-    double len[2];
-    for (int k = 0; k < 2; ++k) {
-        const Vec3 half = 0.5 * (k == 0 ? chords.dx : chords.dy);
-        const Vec2 p0 = from.position(normalize(d - half)), p1 = from.position(normalize(d + half));
-        if (from.chart(p0) != c || from.chart(p1) != c) return;
-        const double dx = p1.x - p0.x, dy = p1.y - p0.y;
-        if (std::abs(dx) > 0.5 * from.width() || std::abs(dy) > 0.5 * from.height()) return;
-        len[k] = std::hypot(dx, dy);
-    }
-    *a = len[0];
-    *b = len[1];
 }
 
 // A point of the output grid, evaluated with the formula of its cell's chart: its source
@@ -170,7 +126,7 @@ class Resampler {
           pyr_(src, from, threads, filtered_ ? -1 : 0),
           cap_(std::max(1, opt.maxSamplesPerAxis)),
           maxLevel_(filtered_ ? pyr_.levels() - 1 : 0),
-          maxLen_(std::max(from.width(), from.height())) {
+          chooser_{cap_, maxLevel_, double(std::max(from.width(), from.height()))} {
         taps_.resize(static_cast<size_t>(cap_) * cap_);
         if (filtered_)
             for (int m = 1; m <= cap_; ++m)
@@ -314,41 +270,6 @@ class Resampler {
         }
     }
 
-    std::pair<double, double> directionExtents(Vec3 d, const Jacobian& chords) const {
-        const Jacobian js = from_.jacobianAt(d);
-        return {std::max(length(js.dx), length(js.dy)),
-                std::min(length(chords.dx), length(chords.dy))};
-    }
-
-    // Pyramid level and tap counts for a footprint of a x b source pixels. `extents`
-    // returns the texel's direction-space sizes {source texel's longer side, output
-    // texel's shorter side}; it is called only where the bound below can bite.
-    template <typename Extents>
-    void choose(double a, double b, const Extents& extents, int minTaps, int* level, int* n,
-                int* m) const {
-        a = std::min(a, maxLen_), b = std::min(b, maxLen_);
-        const double lmin = std::min(a, b), lmax = std::max(a, b);
-        int lv = lmin >= 2 ? std::ilogb(lmin) - 1 : 0;
-        // Direction-space bound: a level's texels must not be larger, along their longer
-        // side, than the output texel along its shorter side. This keeps the level sensible
-        // where the source's pixel-space footprint is meaningless (the -Z rim of an angular
-        // map, a lat-long pole): there the taps do the work.
-        if (lv > 0 || lmax > cap_) {  // only then can the bound bite
-            const auto [srcExtent, outExtent] = extents();
-            int dirLevel = maxLevel_;
-            if (srcExtent > 0 && outExtent > 0)
-                dirLevel =
-                    std::clamp(std::ilogb(std::min(outExtent / srcExtent, 1e30)), 0, maxLevel_);
-            lv = std::min(lv, dirLevel);
-            while (lmax / std::ldexp(1.0, lv) > cap_ && lv < dirLevel) ++lv;
-        }
-        lv = std::clamp(lv, 0, maxLevel_);
-        const double spacing = kTapSpacing * std::ldexp(1.0, lv);
-        *level = lv;
-        *n = std::clamp(ceilCount(a / spacing - kTapSlack), minTaps, cap_);
-        *m = std::clamp(ceilCount(b / spacing - kTapSlack), minTaps, cap_);
-    }
-
     // The fast path of the area filter, for texel (i, j) of a cell whose map into the
     // source is the biquadratic `fit` to within `bound` source pixels. The texel's
     // footprint comes from its corners c00..c11 (interpolated), the taps are placed on the
@@ -373,14 +294,14 @@ class Resampler {
         const double a = std::sqrt(ex * ex + exy * exy), b = std::sqrt(ey * ey + eyy * eyy);
         int level = 0, n = 1, m = 1;  // bilinear: one tap at the centre, level 0
         if (opt_.filter == Filter::Area)
-            choose(
+            chooser_.choose(
                 a, b,
                 [&] {
                     Vec3 d;
                     Jacobian jo;
                     if (!to_.directionAndJacobian({i + 0.5, j + 0.5}, &d, &jo))
                         return std::pair<double, double>(0.0, 0.0);
-                    return directionExtents(d, jo);
+                    return detail::directionExtents(from_, d, jo);
                 },
                 1, &level, &n, &m);
         if (level > 0 && !scaledLevels_) return false;
@@ -517,8 +438,9 @@ class Resampler {
         footprint(from_.jacobianAt(d), chords, &a, &b);
         if (std::max(a, b) > 8) secantFootprint(from_, d, chords, &a, &b);
         int level, n, m;
-        choose(
-            a, b, [&] { return directionExtents(d, chords); }, minTaps, &level, &n, &m);
+        chooser_.choose(
+            a, b, [&] { return detail::directionExtents(from_, d, chords); }, minTaps, &level, &n,
+            &m);
         if (n == 1 && m == 1 && opt_.filter == Filter::Area) {
             pyr_.bilinear(level, d, o);
             return;
@@ -548,7 +470,7 @@ class Resampler {
     const bool filtered_, interpolated_, scaledLevels_;
     Pyramid pyr_;
     const int cap_, maxLevel_;
-    const double maxLen_;
+    const detail::LevelChooser chooser_;
     std::vector<std::vector<FilterTap>> taps_;
 };
 

@@ -7,6 +7,7 @@
 #include <envmap/image_io.h>
 #include <envmap/layout.h>
 #include <envmap/resample.h>
+#include <envmap/tonemap.h>
 
 #include <functional>
 #include <map>
@@ -35,6 +36,9 @@ struct ConvertOptions {
     NanPolicy nan = NanPolicy::Keep;
     std::string colourspaceIn, colourspaceOut, ocioConfig;
     WriteOptions write;
+    // Applied to 8/16-bit outputs before sRGB encoding (tonemap.h); unset: none (values
+    // above 1 clip).
+    std::optional<ToneMap> toneMap;
     size_t maxBytes = 0;  // memory budget for the decoded input (0: default)
     // Written into the output's metadata where the format holds it ("envmap:" keys).
     std::map<std::string, std::string> metadata;
@@ -69,6 +73,18 @@ Image readEnvironment(const std::string& path, const LayoutHints& hints, size_t 
 Image readLinearEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes,
                             const std::string& colourspaceIn, const std::string& ocioConfig,
                             Detection* detection, FileInfo* info);
+
+// Throws Error unless every output differs from the input and (without `overwrite`) does
+// not exist yet.
+void checkOutputPaths(const std::vector<std::string>& outputs, const std::string& input,
+                      bool overwrite);
+
+// Prepares a linear image for writing to `path`: the tone map (if any; on unpremultiplied
+// colour), then to `colourspaceOut` through OpenColorIO, or sRGB encoding for 8/16-bit
+// files; sets "oiio:ColorSpace". Returns the file's pixel type.
+PixelType encodeOutputColour(Image& out, const std::string& path, const WriteOptions& write,
+                             const std::string& colourspaceOut, const std::string& ocioConfig,
+                             bool integerInput, std::optional<ToneMap> toneMap);
 
 // Replaces non-finite texels per policy; returns how many texels had any.
 size_t handleNonFinite(Image& img, NanPolicy policy);

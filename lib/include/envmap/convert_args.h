@@ -15,7 +15,7 @@ namespace envmap {
 struct ConvertArgs {
     std::string input, output, from, fromConvention, fromArrangement,
         convention = "gl", arrangement, filter = "area", rotate, format = "auto", compression,
-        nan = "keep", colourIn, colourOut, ocioConfig, maxMemory;
+        nan = "keep", colourIn, colourOut, ocioConfig, maxMemory, toneMap;
     int size = 0, width = 0, threads = 0;
     double exposure = 0;
     bool flip = false, force = false, equalArea = false;
@@ -30,6 +30,11 @@ ConvertOptions toConvertOptions(LayoutKind to, const ConvertArgs& args,
 LayoutHints parseLayoutHints(const std::string& from, const std::string& convention,
                              const std::string& arrangement, const std::string& prefix = "--");
 
+// "1,2,3" -> numbers, between minCount and maxCount of them; `form` names them in the
+// message ("x,y,z"). Throws Error(Usage).
+std::vector<double> parseNumberList(const std::string& text, size_t minCount, size_t maxCount,
+                                    const std::string& option, const std::string& form);
+
 // "512", "512M", "2G" (MiB by default) -> bytes.
 size_t parseByteSize(const std::string& text, const std::string& option);
 
@@ -39,6 +44,7 @@ const std::vector<std::string>& conventionNames();   // gl openexr zup
 const std::vector<std::string>& arrangementNames();  // hcross ... exr faces
 const std::vector<std::string>& filterNames();
 const std::vector<std::string>& pixelTypeNames();  // auto half float uint8 uint16
+const std::vector<std::string>& toneMapNames();    // none clamp reinhard filmic
 std::string joinNames(const std::vector<std::string>& names);
 
 // parse(value), or Error(Usage): "OPTION: unknown value 'v' (one of: ...)".

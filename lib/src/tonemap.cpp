@@ -1,0 +1,63 @@
+#include <envmap/parallel.h>
+#include <envmap/tonemap.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace envmap {
+
+const char* toneMapName(ToneMap t) {
+    switch (t) {
+        case ToneMap::None:
+            return "none";
+        case ToneMap::Clamp:
+            return "clamp";
+        case ToneMap::Reinhard:
+            return "reinhard";
+        case ToneMap::Filmic:
+            return "filmic";
+    }
+    return "?";
+}
+
+std::optional<ToneMap> parseToneMap(const std::string& name) {
+    for (ToneMap t : {ToneMap::None, ToneMap::Clamp, ToneMap::Reinhard, ToneMap::Filmic})
+        if (name == toneMapName(t)) return t;
+    if (name == "aces") return ToneMap::Filmic;
+    return std::nullopt;
+}
+
+void toneMapRgb(ToneMap t, float* c) {
+    auto clamp01 = [](float x) { return std::isnan(x) ? 0.0f : std::clamp(x, 0.0f, 1.0f); };
+    switch (t) {
+        case ToneMap::None:
+            return;
+        case ToneMap::Clamp:
+            break;
+        case ToneMap::Reinhard: {
+            // Rec. 709 luminance.
+            const float L = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
+            if (L > 0) {
+                const float s = 1.0f / (1.0f + L);
+                for (int k = 0; k < 3; ++k) c[k] *= s;
+            }
+            break;
+        }
+        case ToneMap::Filmic:
+            for (int k = 0; k < 3; ++k) {
+                const float x = std::max(c[k], 0.0f);
+                c[k] = x * (2.51f * x + 0.03f) / (x * (2.43f * x + 0.59f) + 0.14f);
+            }
+            break;
+    }
+    for (int k = 0; k < 3; ++k) c[k] = clamp01(c[k]);
+}
+
+void toneMap(Image& img, ToneMap t) {
+    if (t == ToneMap::None || img.channels < 3) return;
+    parallelFor(img.height, 0, [&](int j) {
+        for (int i = 0; i < img.width; ++i) toneMapRgb(t, img.at(i, j));
+    });
+}
+
+}  // namespace envmap
