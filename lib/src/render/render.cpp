@@ -92,7 +92,8 @@ bool trace(const Scene& scene, const EnvironmentLookup& env, Ray r, int maxBounc
             return dD - 2 * (dn * dN + (dot(dD, n) + dot(r.d, dN)) * n);
         };
         Ray next;
-        next.o = h.p;
+        // Off the surface on the reflected side, by more than the hit's rounding error.
+        next.o = h.p + 1e-9 * (1 + length(h.p)) * n;
         next.d = normalize(r.d - 2 * dn * n);
         next.dodx = dpx;
         next.dody = dpy;

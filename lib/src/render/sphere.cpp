@@ -10,11 +10,14 @@ class Sphere final : public Shape {
     Sphere(Vec3 c, double r) : c_(c), r_(r) {}
 
     bool intersect(Vec3 o, Vec3 d, double tmin, double tmax, Hit* hit) const override {
-        // |o + t d - c|^2 = r^2 with |d| = 1; the root pair in the form that does not
-        // cancel (Numerical Recipes 5.6).
+        // |o + t d - c|^2 = r^2 with |d| = 1. The discriminant from the line's closest
+        // point to c, r^2 - |oc - b d|^2, rather than b^2 - (|oc|^2 - r^2), which cancels
+        // for a distant eye; the root pair in the form that does not cancel (Haines et al.,
+        // "Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems, 2019).
         const Vec3 oc = o - c_;
         const double b = dot(oc, d), cc = dot(oc, oc) - r_ * r_;
-        const double disc = b * b - cc;
+        const Vec3 f = oc - b * d;
+        const double disc = r_ * r_ - dot(f, f);
         if (disc < 0) return false;
         const double q = -b - std::copysign(std::sqrt(disc), b);
         double t0 = q, t1 = q != 0 ? cc / q : 0;
