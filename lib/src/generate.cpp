@@ -1,8 +1,13 @@
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <envmap/error.h>
 #include <envmap/generate.h>
 #include <envmap/parallel.h>
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
 
 namespace envmap {
 
@@ -18,6 +23,38 @@ void basis(Vec3 n, Vec3* t, Vec3* b) {
     const double a = -1.0 / (s + n.z), c = n.x * n.y * a;
     *t = {1 + s * n.x * n.x * a, s * c, -s * n.x};
     *b = {c, s + n.y * n.y * a, -n.y};
+}
+
+// A text label as a coverage mask (1 on the glyphs), drawn by OpenImageIO in DejaVu Sans.
+struct Label {
+    int w = 0, h = 0;
+    std::vector<float> mask;
+    // Bilinear coverage at (u, v) in [0, 1]^2, v down; 0 outside.
+    double at(double u, double v) const {
+        const double x = u * w - 0.5, y = v * h - 0.5;
+        if (!(x >= 0 && y >= 0 && x < w - 1 && y < h - 1)) return 0;
+        const int i = int(x), j = int(y);
+        const double fx = x - i, fy = y - j;
+        const float* r0 = &mask[size_t(j) * w + i];
+        const float* r1 = r0 + w;
+        return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
+    }
+};
+
+Label drawLabel(const std::string& text) {
+    Label L;
+    L.w = 96, L.h = 64;
+    OIIO::ImageBuf buf(OIIO::ImageSpec(L.w, L.h, 1, OIIO::TypeDesc::FLOAT));
+    const float white[1] = {1.0f};
+    if (!OIIO::ImageBufAlgo::render_text(buf, L.w / 2, L.h / 2, text, 52, "DejaVuSans-Bold", white,
+                                         OIIO::ImageBufAlgo::TextAlignX::Center,
+                                         OIIO::ImageBufAlgo::TextAlignY::Center))
+        throw Error(ErrorKind::Usage,
+                    "cannot draw the grid's axis labels: OpenImageIO found no DejaVuSans-Bold "
+                    "font (Debian package fonts-dejavu-core)");
+    L.mask.resize(size_t(L.w) * L.h);
+    buf.get_pixels(OIIO::ROI(0, L.w, 0, L.h, 0, 1, 0, 1), OIIO::TypeDesc::FLOAT, L.mask.data());
+    return L;
 }
 
 }  // namespace
@@ -64,12 +101,15 @@ Image rasterize(const Environment& env, const Layout& layout, int s, int threads
     });
     // Disc lights: stratified points uniform in solid angle over each cap (a Fibonacci
     // spiral in (cos theta, phi)); each carries an equal share of the disc's flux.
+    // The shares are summed per texel in double and added to the float texel once: adding
+    // 8192 small shares to a float one by one loses ~1e-4 of the flux.
     for (const DiscLight& L : env.discs) {
         Vec3 t, b;
         basis(L.dir, &t, &b);
         const int count = 8192;
         const double cosR = std::cos(L.radius), share = L.solidAngle() / count;
         const double golden = kPi * (3.0 - std::sqrt(5.0));
+        std::map<std::pair<int, int>, double> weight;  // texel -> sum of share / Omega
         for (int k = 0; k < count; ++k) {
             const double ct = 1.0 - (1.0 - cosR) * (k + 0.5) / count;
             const double st = std::sqrt(std::max(0.0, 1.0 - ct * ct)), ph = golden * k;
@@ -79,9 +119,12 @@ Image rasterize(const Environment& env, const Layout& layout, int s, int threads
             const int j = std::clamp(static_cast<int>(p.y), 0, img.height - 1);
             const double om = layout.texelSolidAngle(i, j);
             if (!(om > 0)) continue;
-            float* o = img.at(i, j);
+            weight[{i, j}] += share / om;
+        }
+        for (const auto& [ij, w] : weight) {
+            float* o = img.at(ij.first, ij.second);
             for (int c = 0; c < nc && c < 3; ++c)
-                o[c] += static_cast<float>(L.radiance[c] * share / om);
+                o[c] = static_cast<float>(o[c] + L.radiance[c] * w);
         }
     }
     return img;
@@ -120,6 +163,20 @@ Environment proceduralSky(const SkyParams& p) {
     const double sunIrr = p.sunRadiance * disc.solidAngle() * std::max(0.0, sun.y);
     const double ground = p.groundAlbedo * (sunIrr + kPi * skyMean) / kPi;
     const bool grid = p.orientationGrid;
+    // Coloured caps on the axes (+X red, +Y green, +Z blue; the negative axes dimmer), each
+    // labelled, upright for a camera that turned or tilted to it from the view along -Z.
+    struct AxisMark {
+        Vec3 axis, up, right;
+        Label label;
+    };
+    auto marks = std::make_shared<std::vector<AxisMark>>();
+    if (grid) {
+        const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+        const Vec3 ups[6] = {{0, 1, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}, {0, 1, 0}, {0, 1, 0}};
+        const char* names[6] = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
+        for (int k = 0; k < 6; ++k)
+            marks->push_back({axes[k], ups[k], cross(axes[k], ups[k]), drawLabel(names[k])});
+    }
     env.smooth = [=](Vec3 d, float* out) {
         double r, g, b;
         if (d.y >= 0) {
@@ -137,21 +194,28 @@ Environment proceduralSky(const SkyParams& p) {
             b = ground * 0.7 * (1 - fade) + p.skyHorizon * 0.9 * fade;
         }
         if (grid) {
-            // 15-degree lines of longitude and latitude, and coloured caps on the axes
-            // (+X red, +Y green, +Z blue; the negative axes dimmer) to make flips obvious.
+            // 15-degree lines of longitude and latitude, and the labelled axis caps, to make
+            // flips and seams obvious.
             const double lon = std::atan2(d.x, d.z) * 180 / kPi,
                          lat = std::asin(std::clamp(d.y, -1.0, 1.0)) * 180 / kPi;
             auto nearLine = [](double a) {
                 return std::abs(a / 15.0 - std::round(a / 15.0)) < 0.04;
             };
             if (nearLine(lon) || nearLine(lat)) r *= 0.3, g *= 0.3, b *= 0.3;
-            const Vec3 axes[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                  {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
-            for (int k = 0; k < 6; ++k)
-                if (dot(d, axes[k]) > std::cos(8 * kPi / 180)) {
-                    const double s = (k % 2 == 0) ? 4.0 : 1.5;
-                    r = (k / 2 == 0) * s, g = (k / 2 == 1) * s, b = (k / 2 == 2) * s;
-                }
+            for (int k = 0; k < 6; ++k) {
+                const AxisMark& m = (*marks)[k];
+                const double c = dot(d, m.axis);
+                if (c < std::cos(9 * kPi / 180)) continue;
+                const double s = (k % 2 == 0) ? 4.0 : 1.5;
+                r = (k / 2 == 0) * s, g = (k / 2 == 1) * s, b = (k / 2 == 2) * s;
+                // The label on the gnomonic plane tangent at the axis, as a camera at the
+                // centre looking along the axis sees it (right = axis x up, see camera.h).
+                const double u = dot(d, m.right) / c, v = dot(d, m.up) / c;
+                const double half = std::tan(7.5 * kPi / 180);
+                const double ink = m.label.at(0.5 + 0.5 * u / half, 0.5 - 0.5 * v / (half * 2 / 3));
+                const double keep = 1 - 0.9 * ink;
+                r *= keep, g *= keep, b *= keep;
+            }
         }
         out[0] = float(r), out[1] = float(g), out[2] = float(b);
     };

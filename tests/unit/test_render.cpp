@@ -107,9 +107,10 @@ TEST(Render, DistantSphereIsTheMirrorBall) {
         const Vec3 v{0, 0, 1};
         smoothValue(2 * dot(nrm, v) * nrm - v, r);
     });
-    std::printf("render vs to-mirrorball: rel RMS %.2e, max %.2e over %d values; vs analytic "
-                "R: RMS %.2e, max %.2e\n",
-                vsLayout.rms, vsLayout.max, vsLayout.count, vsAnalytic.rms, vsAnalytic.max);
+    std::printf(
+        "render vs to-mirrorball: rel RMS %.2e, max %.2e over %d values; vs analytic "
+        "R: RMS %.2e, max %.2e\n",
+        vsLayout.rms, vsLayout.max, vsLayout.count, vsAnalytic.rms, vsAnalytic.max);
     EXPECT_GT(vsLayout.count, 3 * 9000);
     // Measured 5.5e-5 / 4.1e-4 and 9.8e-5 / 5.7e-4 (the texel mean against the centre value).
     EXPECT_LT(vsLayout.rms, 5e-4);
@@ -156,8 +157,8 @@ TEST(Render, MirrorPlaneIsTheMirroredCamerasView) {
         [&](int i, int j, float* r) {
             for (int c = 0; c < 3; ++c) r[c] = view.at(view.width - 1 - i, j)[c];
         });
-    std::printf("mirror plane vs mirrored camera: %d pixels, rel RMS %.2e, max %.2e\n", hits,
-                s.rms, s.max);
+    std::printf("mirror plane vs mirrored camera: %d pixels, rel RMS %.2e, max %.2e\n", hits, s.rms,
+                s.max);
     EXPECT_GT(hits, 96 * 64 / 3);
     EXPECT_LT(hits, 96 * 64);  // the horizon is in view: the test sees both cases
     EXPECT_LT(s.max, 1e-5);
@@ -183,8 +184,8 @@ TEST(Render, CubeFaceOnIsThePlanarFormula) {
             const Vec3 dd = cam.ray(i + 0.5, j + 0.5).d;
             smoothValue({dd.x, dd.y, -dd.z}, r);
         });
-    std::printf("cube face vs planar formula: %d values, rel RMS %.2e, max %.2e\n", s.count,
-                s.rms, s.max);
+    std::printf("cube face vs planar formula: %d values, rel RMS %.2e, max %.2e\n", s.count, s.rms,
+                s.max);
     EXPECT_EQ(s.count, 3 * 64 * 64);
     EXPECT_LT(s.rms, 2e-4);  // measured 1.6e-5, max 4.1e-5
     EXPECT_LT(s.max, 5e-4);
@@ -287,9 +288,10 @@ TEST(Render, DistantSphereDoesNotAlias) {
     };
     const auto [areaMean, areaStd] = spread(Filter::Area);
     const auto [pointMean, pointStd] = spread(Filter::Bilinear);
-    std::printf("distant sphere over a checkerboard of mean 1: area filter mean %.3f std %.3f; "
-                "bilinear point sampling mean %.3f std %.3f\n",
-                areaMean, areaStd, pointMean, pointStd);
+    std::printf(
+        "distant sphere over a checkerboard of mean 1: area filter mean %.3f std %.3f; "
+        "bilinear point sampling mean %.3f std %.3f\n",
+        areaMean, areaStd, pointMean, pointStd);
     EXPECT_NEAR(areaMean, 1.0, 0.1);
     EXPECT_LT(areaStd, 0.15);
     EXPECT_GT(pointStd, 0.5);
@@ -390,7 +392,7 @@ TEST(ToneMap, Curves) {
     float c[3] = {1, 1, 1};
     toneMapRgb(ToneMap::Filmic, c);
     EXPECT_NEAR(c[0], 2.54 / 3.16, 1e-6);  // x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14)
-    float r[3] = {3, 3, 3};  // luminance 3 -> 3/4, hue kept
+    float r[3] = {3, 3, 3};                // luminance 3 -> 3/4, hue kept
     toneMapRgb(ToneMap::Reinhard, r);
     EXPECT_NEAR(r[0], 0.75, 1e-6);
     float k[3] = {-1, 0.5f, 7};
