@@ -1,8 +1,10 @@
 #include "cli_support.h"
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -98,6 +100,15 @@ double toneRmse(const Image& a, const Image& b, const Layout& L, const std::vect
     return weightedRms(
         a, b, L, mask, [&](double x, double y) { return tone(x) - tone(y); },
         [](double) { return 1.0; });
+}
+
+void expectCleanFailure(const CliRun& r, const WorkDir& w, const std::string& what,
+                        size_t filesBefore) {
+    EXPECT_FALSE(r.signalled) << what;
+    EXPECT_TRUE(r.code == 1 || r.code == 2) << what << ": exit " << r.code;
+    EXPECT_EQ(r.err.rfind("envmap: ", 0), 0u) << what << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what << ": one line: " << r.err;
+    EXPECT_EQ(w.files().size(), filesBefore) << what << ": left files behind";
 }
 
 }  // namespace envmap::e2e

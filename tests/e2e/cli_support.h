@@ -22,7 +22,9 @@ struct CliRun {
 #define ENVMAP_TIME_SCALE 1
 #endif
 // A time bound for one CLI run, scaled for sanitizer builds.
-inline double timeBound(double seconds) { return seconds * ENVMAP_TIME_SCALE; }
+inline double timeBound(double seconds) {
+    return seconds * ENVMAP_TIME_SCALE;
+}
 
 std::string quote(const std::string& s);
 // Runs `envmap ARGS` with no standard input, capturing stdout and stderr.
@@ -45,6 +47,11 @@ double relRmse(const Image& a, const Image& b, const Layout& L,
 // solid-angle weighted (absolute, on a 0..1 scale), and check energy separately by flux.
 double toneRmse(const Image& a, const Image& b, const Layout& L,
                 const std::vector<bool>* mask = nullptr);
+
+// A failed run: exit 1 or 2, one "envmap: " line on stderr, and no file left in `w`
+// beyond the `filesBefore` that were there.
+void expectCleanFailure(const CliRun& r, const WorkDir& w, const std::string& what,
+                        size_t filesBefore);
 
 }  // namespace envmap::e2e
 

@@ -187,17 +187,6 @@ TEST(Cli, PolyHavenMapsRoundTripThroughACube) {
     }
 }
 
-namespace {
-void expectCleanFailure(const CliRun& r, const WorkDir& w, const std::string& what,
-                        size_t filesBefore) {
-    EXPECT_FALSE(r.signalled) << what;
-    EXPECT_TRUE(r.code == 1 || r.code == 2) << what << ": exit " << r.code;
-    EXPECT_EQ(r.err.rfind("envmap: ", 0), 0u) << what << ": " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what << ": one line: " << r.err;
-    EXPECT_EQ(w.files().size(), filesBefore) << what << ": left files behind";
-}
-}  // namespace
-
 TEST(Cli, BadInputGivesOneLineErrorsAndLeavesNothing) {
     WorkDir w;
     // a truncated and a corrupted copy of a real EXR
