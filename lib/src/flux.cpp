@@ -14,8 +14,32 @@ std::vector<double> computeFlux(const Image& img, const Layout& layout, int thre
         std::vector<double> om(img.width);
         layout.rowSolidAngles(j, om.data());
         double* r = &rows[static_cast<size_t>(j) * nc];
+        const float* row = img.at(0, j);
+        // Two interleaved partial sums per channel (even and odd texels) keep the adds
+        // independent; the order is fixed, so the result is the same on every run.
+        if (nc == 3) {
+            double s[2][3] = {};
+            for (int i = 0; i < img.width; ++i) {
+                const float* p = row + 3 * static_cast<size_t>(i);
+                double* acc = s[i & 1];
+                if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) {
+                    acc[0] += om[i] * p[0];
+                    acc[1] += om[i] * p[1];
+                    acc[2] += om[i] * p[2];
+                    continue;
+                }
+                for (int c = 0; c < 3; ++c) {
+                    if (std::isfinite(p[c]))
+                        acc[c] += om[i] * p[c];
+                    else
+                        ++bad[j];
+                }
+            }
+            for (int c = 0; c < 3; ++c) r[c] = s[0][c] + s[1][c];
+            return;
+        }
         for (int i = 0; i < img.width; ++i) {
-            const float* p = img.at(i, j);
+            const float* p = row + static_cast<size_t>(i) * nc;
             for (int c = 0; c < nc; ++c) {
                 if (!std::isfinite(p[c])) {
                     ++bad[j];

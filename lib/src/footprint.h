@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <utility>
 
 namespace envmap {
@@ -63,6 +65,20 @@ inline void secantFootprint(const Layout& from, Vec3 d, const Jacobian& chords, 
     *b = len[1];
 }
 
+// floor(log2(x)) for a finite x >= 1 (std::ilogb is a library call; this reads the
+// exponent bits).
+inline int floorLog2(double x) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    return static_cast<int>((bits >> 52) & 0x7ff) - 1023;
+}
+
+// The level whose texels are about half the footprint's shorter side lmin (level pixels):
+// taps then land every texel or closer.
+inline int levelForFootprint(double lmin) {
+    return lmin >= 2 ? floorLog2(lmin) - 1 : 0;
+}
+
 // {source texel's longer side, footprint's shorter side} in direction space at d, for a
 // footprint whose edges are the direction differences `chords`.
 inline std::pair<double, double> directionExtents(const Layout& from, Vec3 d,
@@ -85,7 +101,7 @@ struct LevelChooser {
                 int* m) const {
         a = std::min(a, maxLen), b = std::min(b, maxLen);
         const double lmin = std::min(a, b), lmax = std::max(a, b);
-        int lv = lmin >= 2 ? std::ilogb(lmin) - 1 : 0;
+        int lv = levelForFootprint(lmin);
         // Direction-space bound: a level's texels must not be larger, along their longer
         // side, than the footprint along its shorter side. This keeps the level sensible
         // where the source's pixel-space footprint is meaningless (the -Z rim of an angular
@@ -97,10 +113,10 @@ struct LevelChooser {
                 dirLevel =
                     std::clamp(std::ilogb(std::min(outExtent / srcExtent, 1e30)), 0, maxLevel);
             lv = std::min(lv, dirLevel);
-            while (lmax / std::ldexp(1.0, lv) > cap && lv < dirLevel) ++lv;
+            while (lmax > cap * double(1 << lv) && lv < dirLevel) ++lv;
         }
         lv = std::clamp(lv, 0, maxLevel);
-        const double spacing = kTapSpacing * std::ldexp(1.0, lv);
+        const double spacing = kTapSpacing * double(1 << lv);
         *level = lv;
         *n = std::clamp(ceilCount(a / spacing - kTapSlack), minTaps, cap);
         *m = std::clamp(ceilCount(b / spacing - kTapSlack), minTaps, cap);

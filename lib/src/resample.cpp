@@ -238,8 +238,8 @@ class Resampler {
             const double a = std::hypot(g[0][2].p.x - g[0][0].p.x, g[0][2].p.y - g[0][0].p.y) / sx;
             const double b = std::hypot(g[2][0].p.x - g[0][0].p.x, g[2][0].p.y - g[0][0].p.y) / sy;
             const double lmin = std::min(a, b);
-            const int level = std::clamp(lmin >= 2 ? std::ilogb(lmin) - 1 : 0, 0, maxLevel_);
-            ok = fit.bound <= bendTolerance(lmin, std::ldexp(1.0, level));
+            const int level = std::clamp(detail::levelForFootprint(lmin), 0, maxLevel_);
+            ok = fit.bound <= bendTolerance(lmin, double(1 << level));
         }
         if (!ok) {
             if (sx > 1 || sy > 1) {

@@ -121,6 +121,28 @@ double SymmetricTexelCache::get(int i, int j) const {
     int a = std::min(i, n_ - 1 - i), b = std::min(j, n_ - 1 - j);
     if (a > b) std::swap(a, b);
     if (n_ > kMaxCachedSide) return compute_(a, b);
+    fill();
+    return table_[static_cast<size_t>(a) * half_ + b];
+}
+
+void SymmetricTexelCache::row(int j, double* out) const {
+    if (n_ > kMaxCachedSide) {
+        for (int i = 0; i < n_; ++i) out[i] = get(i, j);
+        return;
+    }
+    fill();
+    const int b = std::min(j, n_ - 1 - j);
+    // Columns a < b read the table's column b, a >= b its row b; the face's right half
+    // mirrors the left.
+    for (int a = 0; a < half_ && a < n_; ++a) {
+        const double v = a < b ? table_[static_cast<size_t>(a) * half_ + b]
+                               : table_[static_cast<size_t>(b) * half_ + a];
+        out[a] = v;
+        out[n_ - 1 - a] = v;
+    }
+}
+
+void SymmetricTexelCache::fill() const {
     std::call_once(once_, [this] {
         table_.assign(static_cast<size_t>(half_) * half_, 0.0);
         // Fill the canonical octant (a <= b) in parallel over rows; each entry is written
@@ -135,7 +157,6 @@ double SymmetricTexelCache::get(int i, int j) const {
             });
         for (auto& th : pool) th.join();
     });
-    return table_[static_cast<size_t>(a) * half_ + b];
 }
 
 }  // namespace envmap::detail

@@ -39,8 +39,11 @@ class SymmetricTexelCache {
     static constexpr int kMaxCachedSide = 4096;
     SymmetricTexelCache(int n, std::function<double(int, int)> compute);
     double get(int i, int j) const;
+    // get(i, j) for i = 0..n-1 into out[0..n-1].
+    void row(int j, double* out) const;
 
   private:
+    void fill() const;  // computes the table once
     int n_, half_;
     std::function<double(int, int)> compute_;
     mutable std::once_flag once_;

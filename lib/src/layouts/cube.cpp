@@ -136,6 +136,17 @@ class Cube final : public Layout {
         return faceCache_.get(i - n_ * (i / n_), j - n_ * (j / n_));
     }
 
+    void rowSolidAngles(int j, double* out) const override {
+        const int cy = j / n_, fj = j - n_ * cy;
+        for (int cx = 0; cx < arr_.cellsX; ++cx) {
+            double* o = out + static_cast<size_t>(cx) * n_;
+            if (cellFace_[cy * arr_.cellsX + cx] < 0)
+                std::fill(o, o + n_, 0.0);
+            else
+                faceCache_.row(fj, o);
+        }
+    }
+
     double faceTexelSolidAngle(int fi, int fj) const {
         const double fx = fi, fy = fj;
         const double x0 = std::max(fx, off_), x1 = std::min(fx + 1, n_ - off_);
