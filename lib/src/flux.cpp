@@ -5,6 +5,49 @@
 
 namespace envmap {
 
+void rowFlux(const float* row, const double* om, int width, int nc, double* sum,
+             size_t* nonFinite) {
+    size_t bad = 0;
+    // Local partial sums (two interleaved ones per channel for RGB, even and odd texels)
+    // keep the adds independent and in registers; the order is fixed, so the result is the
+    // same on every run.
+    if (nc == 3) {
+        double s[2][3] = {};
+        for (int i = 0; i < width; ++i) {
+            const float* p = row + 3 * static_cast<size_t>(i);
+            const double w = om[i] > 0 ? om[i] : 0.0;
+            double* acc = s[i & 1];
+            if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) {
+                acc[0] += w * p[0];
+                acc[1] += w * p[1];
+                acc[2] += w * p[2];
+                continue;
+            }
+            for (int c = 0; c < 3; ++c) {
+                if (std::isfinite(p[c]))
+                    acc[c] += w * p[c];
+                else
+                    ++bad;
+            }
+        }
+        for (int c = 0; c < 3; ++c) sum[c] += s[0][c] + s[1][c];
+    } else {
+        for (int c = 0; c < nc; ++c) {
+            double acc = 0;
+            for (int i = 0; i < width; ++i) {
+                const float v = row[static_cast<size_t>(i) * nc + c];
+                if (!std::isfinite(v)) {
+                    ++bad;
+                    continue;
+                }
+                if (om[i] > 0) acc += om[i] * v;
+            }
+            sum[c] += acc;
+        }
+    }
+    if (nonFinite) *nonFinite += bad;
+}
+
 std::vector<double> computeFlux(const Image& img, const Layout& layout, int threads,
                                 size_t* nonFinite) {
     const int nc = img.channels;
@@ -13,41 +56,8 @@ std::vector<double> computeFlux(const Image& img, const Layout& layout, int thre
     parallelFor(img.height, threads, [&](int j) {
         std::vector<double> om(img.width);
         layout.rowSolidAngles(j, om.data());
-        double* r = &rows[static_cast<size_t>(j) * nc];
-        const float* row = img.at(0, j);
-        // Two interleaved partial sums per channel (even and odd texels) keep the adds
-        // independent; the order is fixed, so the result is the same on every run.
-        if (nc == 3) {
-            double s[2][3] = {};
-            for (int i = 0; i < img.width; ++i) {
-                const float* p = row + 3 * static_cast<size_t>(i);
-                double* acc = s[i & 1];
-                if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) {
-                    acc[0] += om[i] * p[0];
-                    acc[1] += om[i] * p[1];
-                    acc[2] += om[i] * p[2];
-                    continue;
-                }
-                for (int c = 0; c < 3; ++c) {
-                    if (std::isfinite(p[c]))
-                        acc[c] += om[i] * p[c];
-                    else
-                        ++bad[j];
-                }
-            }
-            for (int c = 0; c < 3; ++c) r[c] = s[0][c] + s[1][c];
-            return;
-        }
-        for (int i = 0; i < img.width; ++i) {
-            const float* p = row + static_cast<size_t>(i) * nc;
-            for (int c = 0; c < nc; ++c) {
-                if (!std::isfinite(p[c])) {
-                    ++bad[j];
-                    continue;
-                }
-                r[c] += om[i] * p[c];
-            }
-        }
+        rowFlux(img.at(0, j), om.data(), img.width, nc, &rows[static_cast<size_t>(j) * nc],
+                &bad[j]);
     });
     std::vector<double> flux(nc, 0.0);
     size_t nbad = 0;

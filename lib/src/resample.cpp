@@ -136,8 +136,8 @@ class Resampler {
 
     const Pyramid& pyramid() const { return pyr_; }
 
-    // Output rows [j0, j1) into `out`; rowFlux[j * nc + k] receives row j's flux.
-    void block(Image& out, int j0, int j1, double* rowFlux) const {
+    // Output rows [j0, j1) into `out`; rowFluxes[j * nc + k] receives row j's flux.
+    void block(Image& out, int j0, int j1, double* rowFluxes) const {
         const int w = out.width;
         std::vector<float> sample(nc_);
         std::vector<double> acc(nc_), om(w);
@@ -152,13 +152,7 @@ class Resampler {
             // Output flux of this row, summed over rows in order by the caller
             // (thread-count independent).
             to_.rowSolidAngles(j, om.data());
-            double* rf = rowFlux + static_cast<size_t>(j) * nc_;
-            for (int i = 0; i < w; ++i) {
-                if (!(om[i] > 0)) continue;
-                const float* o = out.at(i, j);
-                for (int k = 0; k < nc_; ++k)
-                    if (std::isfinite(o[k])) rf[k] += om[i] * o[k];
-            }
+            rowFlux(out.at(0, j), om.data(), w, nc_, rowFluxes + static_cast<size_t>(j) * nc_);
         }
     }
 
@@ -227,7 +221,8 @@ class Resampler {
                     const Point exact = point(x0 + u * sx, y0 + v * sy, ch);
                     const Vec2 f = fit.at(u, v);
                     ok = ok && exact.area > 0;
-                    fit.bound = std::max(fit.bound, std::hypot(exact.p.x - f.x, exact.p.y - f.y));
+                    const double ex = exact.p.x - f.x, ey = exact.p.y - f.y;
+                    fit.bound = std::max(fit.bound, std::sqrt(ex * ex + ey * ey));
                 }
             const double margin = (bendX + bendY) / 8 + fit.bound;
             fit.xmin -= margin, fit.ymin -= margin, fit.xmax += margin, fit.ymax += margin;
@@ -264,7 +259,13 @@ class Resampler {
             const RowCurve dv = fit.rowDerivative(v);
             for (int i = 0; i < sx; ++i) {
                 float* o = out.at(x0 + i, y0 + j);
-                if (!fastTexel(x0 + i, y0 + j, fit, common, dv, o))
+                const Fast f = fastTexel(x0 + i, y0 + j, fit, common, dv, o);
+                if (f == Fast::Bent && (sx > 1 || sy > 1))
+                    // The cell's fit is too coarse for this texel's own footprint (near a
+                    // lat-long pole): a fit over the texel alone costs 13 exact points
+                    // instead of one per tap.
+                    cell(out, x0 + i, y0 + j, 1, 1, sample, acc);
+                else if (f != Fast::Done)
                     texel(x0 + i, y0 + j, o, sample, acc);
             }
         }
@@ -275,14 +276,14 @@ class Resampler {
     // footprint comes from its corners c00..c11 (interpolated), the taps are placed on the
     // fit itself (a texel's image is curved: the chord of a 13-pixel footprint along a
     // disc's rim misses its arc by 0.2 pixel), weighted by the fit's area element, and the
-    // source is read directly at the chosen level. Returns false (nothing written) where
-    // the bound exceeds bendTolerance, or the taps leave one source chart's interior
-    // (seams, wraps, rims), or the texel lies partly outside the valid region; those take
-    // the exact path.
+    // source is read directly at the chosen level. Returns Bent (nothing written) where the
+    // bound exceeds bendTolerance, and Exact where the taps leave one source chart's
+    // interior (seams, wraps, rims) or the texel lies partly outside the valid region.
     // `common` holds the fit along the texel row's centre line and its quarter lines.
-    bool fastTexel(int i, int j, const CellFit& fit, const RowCurve* common, const RowCurve& dv,
+    enum class Fast { Done, Bent, Exact };
+    Fast fastTexel(int i, int j, const CellFit& fit, const RowCurve* common, const RowCurve& dv,
                    float* o) const {
-        if (!fit.wholeInside && to_.texelPartial(i, j)) return false;
+        if (!fit.wholeInside && to_.texelPartial(i, j)) return Fast::Exact;
         // The footprint: the fit's derivatives at the texel centre, per output pixel.
         const double isx = 1.0 / fit.sx, isy = 1.0 / fit.sy;
         const double uc = (i - fit.x0 + 0.5) * isx;
@@ -304,8 +305,8 @@ class Resampler {
                     return detail::directionExtents(from_, d, jo);
                 },
                 1, &level, &n, &m);
-        if (level > 0 && !scaledLevels_) return false;
-        if (fit.bound > bendTolerance(std::min(a, b), 1 << level)) return false;
+        if (level > 0 && !scaledLevels_) return Fast::Exact;
+        if (fit.bound > bendTolerance(std::min(a, b), 1 << level)) return Fast::Bent;
         const double inv = 1.0 / (1 << level);
         // Tap positions (level pixels) and weights: the fit along each tap row, then at
         // each tap's u. Area-filter taps: the centres of an n x m grid over the texel.
@@ -331,7 +332,7 @@ class Resampler {
                 wmin = std::min(wmin, t->w);
             }
         }
-        if (!(wmin > 0)) return false;  // the fitted area element must stay a weight
+        if (!(wmin > 0)) return Fast::Exact;  // the fitted area element must stay a weight
         // Every tap's bilinear footprint must lie in interior blocks of one chart: known
         // for the whole cell at this level, or checked on the taps' own box.
         // (The cell's box is checked against the taps themselves: it only saves work.)
@@ -341,16 +342,16 @@ class Resampler {
                 interiorBox(level, fit.xmin * inv, fit.xmax * inv, fit.ymin * inv, fit.ymax * inv);
         const bool inCell = known && xmin >= fit.xmin * inv && xmax <= fit.xmax * inv &&
                             ymin >= fit.ymin * inv && ymax <= fit.ymax * inv;
-        if (!inCell && !interiorBox(level, xmin, xmax, ymin, ymax)) return false;
+        if (!inCell && !interiorBox(level, xmin, xmax, ymin, ymax)) return Fast::Exact;
         if (n == 1 && m == 1) {
             pyr_.bilinearInterior(level, {taps[0].x, taps[0].y}, o);
-            return true;
+            return Fast::Done;
         }
         if (nc_ == 3)
             sumTaps<3>(taps, t, level, o);
         else
             sumTaps<0>(taps, t, level, o);
-        return true;
+        return Fast::Done;
     }
 
     // True when every position in [xmin, xmax] x [ymin, ymax] (level pixels) reads blocks
@@ -492,11 +493,11 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
     res.image.metadata = src.metadata;
     Image& out = res.image;
     std::atomic<int> rowsDone{0};
-    std::vector<double> rowFlux(static_cast<size_t>(out.height) * nc, 0.0);
+    std::vector<double> rowFluxes(static_cast<size_t>(out.height) * nc, 0.0);
     const int blocks = (out.height + kCell - 1) / kCell;
     parallelFor(blocks, threads, [&](int b) {
         const int j0 = b * kCell, j1 = std::min(out.height, j0 + kCell);
-        r.block(out, j0, j1, rowFlux.data());
+        r.block(out, j0, j1, rowFluxes.data());
         const int done = rowsDone += j1 - j0;
         if (opt.progress) opt.progress(static_cast<double>(done) / out.height);
     });
@@ -504,7 +505,7 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
     res.fluxIn = r.pyramid().flux();
     res.fluxOut.assign(nc, 0.0);
     for (int j = 0; j < out.height; ++j)
-        for (int k = 0; k < nc; ++k) res.fluxOut[k] += rowFlux[static_cast<size_t>(j) * nc + k];
+        for (int k = 0; k < nc; ++k) res.fluxOut[k] += rowFluxes[static_cast<size_t>(j) * nc + k];
     res.relativeFluxDifference = relativeFluxDifference(res.fluxIn, res.fluxOut);
     return res;
 }

@@ -14,6 +14,11 @@ namespace envmap {
 std::vector<double> computeFlux(const Image& img, const Layout& layout, int threads = 0,
                                 size_t* nonFinite = nullptr);
 
+// Adds one row's flux sum_i om[i] * row[i][c] to sum[c] (texels with om <= 0 count 0; NaN
+// and infinite values are skipped and added to *nonFinite when given).
+void rowFlux(const float* row, const double* om, int width, int nc, double* sum,
+             size_t* nonFinite = nullptr);
+
 // max over channels of |out - in| / |in| (channels whose |in| is below 1e-30 are skipped).
 double relativeFluxDifference(const std::vector<double>& in, const std::vector<double>& out);
 
