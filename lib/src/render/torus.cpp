@@ -23,8 +23,19 @@ class Torus final : public Shape {
         double t = std::max(tmin, -b - s);
         const double tend = std::min(tmax, -b + s);
         const double eps = 1e-10 * br;
+        // Over-relaxed steps (Keinert et al. 2014, "Enhanced Sphere Tracing"): 1.6 f while
+        // the unbounding spheres of consecutive points overlap, else back to a plain step.
+        const double omega = 1.6;
+        double prevF = 0, step = 0;
+        bool relaxed = true;  // until the first failed over-relaxed step
         for (int k = 0; k < 4000 && t < tend; ++k) {
             const double f = distance(oc + t * d);
+            if (relaxed && step > prevF + f) {    // the last step jumped past a safe sphere
+                t += step * (1 - omega) / omega;  // back to where a plain step would be
+                relaxed = false;
+                prevF = 0, step = 0;
+                continue;
+            }
             if (f < eps) {
                 for (int n = 0; n < 2; ++n) {  // Newton on f(t), f' = grad f . d
                     const Vec3 q = oc + t * d;
@@ -37,7 +48,9 @@ class Torus final : public Shape {
                 hit->n = gradient(hit->p - c_);
                 return true;
             }
-            t += f;
+            step = (relaxed ? omega : 1.0) * f;
+            prevF = f;
+            t += step;
         }
         return false;
     }
