@@ -4,7 +4,7 @@
 # --browser also installs Debian's chromium, for the test that opens the analysis report
 # in a real headless browser (scripts/test.sh asks for it; the quick start does not).
 set -euo pipefail
-pkgs=(build-essential cmake pkg-config git
+pkgs=(build-essential cmake ninja-build pkg-config git
       libopenimageio-dev libopenexr-dev libimath-dev libopencolorio-dev
       libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
       libtinyobjloader-dev fonts-dejavu-core)

@@ -3,13 +3,23 @@ include(GoogleTest)
 
 # Unit tests mirror lib/: one executable per module.
 set(ENVMAP_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Shared test material")
+
+# One precompiled header (GoogleTest and the standard library) and one compiled copy of
+# the shared helpers for every test program: most of a test's compile time is gtest.h.
+add_library(envmap_test_support STATIC unit/test_support.cpp)
+target_link_libraries(envmap_test_support PUBLIC envmap::envmap GTest::gtest)
+target_compile_definitions(envmap_test_support PUBLIC
+  ENVMAP_SHARED_DIR="${ENVMAP_SHARED_DIR}"
+  ENVMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_precompile_headers(envmap_test_support PRIVATE
+  <gtest/gtest.h> <algorithm> <cmath> <cstdio> <filesystem> <functional> <map> <memory>
+  <string> <vector>)
+
 function(envmap_unit_test name)
-  add_executable(${name} unit/${name}.cpp unit/test_support.cpp)
-  target_link_libraries(${name} PRIVATE envmap::envmap GTest::gtest_main OpenEXR::OpenEXR)
+  add_executable(${name} unit/${name}.cpp)
+  target_link_libraries(${name} PRIVATE envmap_test_support GTest::gtest_main OpenEXR::OpenEXR)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-  target_compile_definitions(${name} PRIVATE
-    ENVMAP_SHARED_DIR="${ENVMAP_SHARED_DIR}"
-    ENVMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_precompile_headers(${name} REUSE_FROM envmap_test_support)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
@@ -23,13 +33,11 @@ endforeach()
 
 # End-to-end: the real CLI on real files.
 function(envmap_e2e_test name)
-  add_executable(${name} e2e/${name}.cpp e2e/cli_support.cpp unit/test_support.cpp)
-  target_link_libraries(${name} PRIVATE envmap::envmap GTest::gtest_main nlohmann_json::nlohmann_json)
+  add_executable(${name} e2e/${name}.cpp e2e/cli_support.cpp)
+  target_link_libraries(${name} PRIVATE envmap_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
-  target_compile_definitions(${name} PRIVATE
-    ENVMAP_SHARED_DIR="${ENVMAP_SHARED_DIR}"
-    ENVMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    ENVMAP_EXE="$<TARGET_FILE:envmap>")
+  target_compile_definitions(${name} PRIVATE ENVMAP_EXE="$<TARGET_FILE:envmap>")
+  target_precompile_headers(${name} REUSE_FROM envmap_test_support)
   add_dependencies(${name} envmap)
   if(ENVMAP_SANITIZE)
     # sanitized binaries run several times slower: scale the time bounds of the tests
