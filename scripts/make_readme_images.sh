@@ -34,6 +34,36 @@ png=(--format uint8 --tonemap filmic --exposure -0.5 "${q[@]}")
 "$envmap" render "$tmp/grid.exr" "$out/render_cube_grid.png" --object cube --size 400x300 --rotate 25,10,0 \
     --eye 2.2,1.8,3 --fov 45 --exposure -0.5 "${q[@]}"
 
+# A triangle mesh: a (2, 3) torus knot tube written as OBJ quads without normals (envmap
+# computes smooth normals), around the Frenet frame of the curve.
+awk 'BEGIN {
+    U = 240; V = 24; r = 0.42; pi = atan2(0, -1)
+    for (i = 0; i < U; i++) {
+        t = 2 * pi * i / U
+        # curve, first and second derivatives
+        cx = (2 + cos(3*t)) * cos(2*t); cy = sin(3*t); cz = (2 + cos(3*t)) * sin(2*t)
+        dx = -3*sin(3*t)*cos(2*t) - 2*(2 + cos(3*t))*sin(2*t); dy = 3*cos(3*t)
+        dz = -3*sin(3*t)*sin(2*t) + 2*(2 + cos(3*t))*cos(2*t)
+        ex = -9*cos(3*t)*cos(2*t) + 12*sin(3*t)*sin(2*t) - 4*(2 + cos(3*t))*cos(2*t)
+        ey = -9*sin(3*t)
+        ez = -9*cos(3*t)*sin(2*t) - 12*sin(3*t)*cos(2*t) - 4*(2 + cos(3*t))*sin(2*t)
+        l = sqrt(dx*dx + dy*dy + dz*dz); tx = dx/l; ty = dy/l; tz = dz/l
+        k = ex*tx + ey*ty + ez*tz; nx = ex - k*tx; ny = ey - k*ty; nz = ez - k*tz
+        l = sqrt(nx*nx + ny*ny + nz*nz); nx /= l; ny /= l; nz /= l
+        bx = ty*nz - tz*ny; by = tz*nx - tx*nz; bz = tx*ny - ty*nx
+        for (j = 0; j < V; j++) {
+            a = 2 * pi * j / V
+            printf "v %.6f %.6f %.6f\n", cx + r*(cos(a)*nx + sin(a)*bx), cy + r*(cos(a)*ny + sin(a)*by), cz + r*(cos(a)*nz + sin(a)*bz)
+        }
+    }
+    for (i = 0; i < U; i++) for (j = 0; j < V; j++) {
+        a = i*V + j + 1; b = ((i+1)%U)*V + j + 1; c = ((i+1)%U)*V + (j+1)%V + 1; d = i*V + (j+1)%V + 1
+        print "f", a, b, c, d
+    }
+}' > "$tmp/knot.obj"
+"$envmap" render "$root/sample_maps/sky_probe.exr" "$out/render_mesh_knot.png" --mesh "$tmp/knot.obj" \
+    --size 400x300 --mirror-floor --eye 0,0.9,3.4 --target 0,-0.15,0 --fov 50 --exposure -0.5 "${q[@]}"
+
 # OpenEXR's seam test: its lat-long converted by envmap to OpenEXR's cube, next to the
 # cube the OpenEXR authors made, and the difference (x 16) on a lat-long.
 wavy="$root/../shared/maps/openexr-images"

@@ -221,6 +221,7 @@ int runRender(const CliRenderArgs& a, bool perspective) {
         j["output"] = a.output;
         j["output_type"] = pixelTypeName(r.outputType);
         j["tonemap"] = toneMapName(r.toneMap);
+        j["non_finite_texels"] = r.nonFinite;
         j["size"] = {o.camera.width, o.camera.height};
         j["seconds"] = {
             {"read", r.secondsRead}, {"render", r.secondsRender}, {"write", r.secondsWrite}};
@@ -228,6 +229,9 @@ int runRender(const CliRenderArgs& a, bool perspective) {
         return 0;
     }
     if (a.quiet) return 0;
+    if (r.nonFinite > 0)
+        std::cerr << "envmap: warning: " << a.input << ": " << r.nonFinite
+                  << " texels with NaN/Inf (" << (a.nan == "keep" ? "kept" : "replaced") << ")\n";
     if (a.verbose) {
         std::printf("%s: %s [%s]\n", a.input.c_str(), r.source.spec.describe().c_str(),
                     r.source.reason.c_str());

@@ -65,6 +65,7 @@ struct RenderOptions {
 
 struct RenderReport {
     Detection source;
+    size_t nonFinite = 0;  // input texels with NaN/Inf (handled per RenderOptions::nan)
     PixelType outputType = PixelType::Float;
     ToneMap toneMap = ToneMap::None;
     double secondsRead = 0, secondsRender = 0, secondsWrite = 0;

@@ -31,7 +31,7 @@ RenderReport renderFile(const RenderOptions& o) {
     FileInfo info;
     Image src = readLinearEnvironment(o.input, o.from, o.maxBytes, o.colourspaceIn, o.ocioConfig,
                                       &rep.source, &info);
-    handleNonFinite(src, o.nan);
+    rep.nonFinite = handleNonFinite(src, o.nan);
     applyExposure(src, o.exposure);
     LayoutSpec spec = rep.source.spec;
     spec.orientation = o.rotate;
