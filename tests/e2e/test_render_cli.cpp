@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "cli_support.h"
 #include "test_support.h"
@@ -94,6 +95,35 @@ TEST(RenderCli, PerspectiveViewMatchesTheSkyFormula) {
     std::printf("to-perspective vs the sky formula: rel RMS %.2e over %d values\n", rms, n);
     EXPECT_GT(n, 3 * 2000);
     EXPECT_LT(rms, 1e-3);  // measured 1.4e-4
+}
+
+// The same sky in three layouts (a lat-long, an angular probe, a cube cross in Radiance
+// .hdr) renders to the same picture: render reads any layout through the same lookup.
+TEST(RenderCli, TheSameSkyInAnyLayoutRendersAlike) {
+    WorkDir w;
+    const char* maps[] = {"sky_latlong.exr", "sky_probe.exr", "sky_cross.hdr"};
+    std::vector<Image> img;
+    for (const char* m : maps) {
+        CliRun r = run("render " + sample(m) + " " + w / (std::string(m) + ".exr") +
+                       " --size 96x72 --mirror-floor --eye 0,0.6,4 --target 0,-0.2,0");
+        ASSERT_EQ(r.code, 0) << m << ": " << r.err;
+        img.push_back(readImage(w / (std::string(m) + ".exr")));
+    }
+    // Compared after x / (1 + x), so that the sun's few pixels do not swamp the sky.
+    for (int k = 1; k < 3; ++k) {
+        double sum = 0;
+        size_t n = 0;
+        for (size_t q = 0; q < img[0].pixels.size(); ++q) {
+            const double a = img[0].pixels[q], b = img[k].pixels[q];
+            const double e = a / (1 + a) - b / (1 + b);
+            sum += e * e;
+            ++n;
+        }
+        const double rms = std::sqrt(sum / n);
+        std::printf("render from %s vs from %s: tone-mapped RMS %.2e\n", maps[k], maps[0], rms);
+        // Measured 5.1e-3 (probe) and 4.4e-3 (cross); a mirrored environment gives 0.09.
+        EXPECT_LT(rms, 1e-2);
+    }
 }
 
 TEST(RenderCli, RendersAnObjMesh) {
