@@ -297,6 +297,55 @@ TEST(Render, DistantSphereDoesNotAlias) {
     EXPECT_GT(pointStd, 0.5);
 }
 
+// The footprint from the ray differentials is the pixel's: one filtered ray per pixel
+// matches the mean of 16 x 16 point-sampled rays over the pixel (the box the area filter
+// stands for) on a sphere whose reflection minifies a checkerboard several times.
+TEST(Render, RayDifferentialFootprintIsThePixel) {
+    auto checker = [](Vec3 d, float* o) {
+        const double lon = std::atan2(d.x, d.z), lat = std::asin(std::clamp(d.y, -1.0, 1.0));
+        const int k = int(std::floor(lon / (kPi / 48))) + int(std::floor(lat / (kPi / 48)));
+        o[0] = o[1] = o[2] = (k & 1) ? 2.0f : 0.0f;
+    };
+    const Env e = makeEnv(checker, 512);
+    Camera cam;
+    cam.eye = {0, 0, 6};
+    cam.fovDeg = 22;
+    cam.width = cam.height = 48;
+    Scene scene;
+    scene.shapes.push_back(makeSphere({0, 0, 0}, 1));
+    RenderSettings one, many;
+    one.samplesPerAxis = 1;
+    one.background = many.background = false;
+    many.samplesPerAxis = 16;
+    const Image filtered = renderScene(scene, cam, *e.lookup, one);
+    const EnvironmentLookup point(e.image, *e.layout, Filter::Bilinear);
+    const Image reference = renderScene(scene, cam, point, many);
+    const Image aliased = renderScene(scene, cam, point, one);
+    auto rms = [&](const Image& a) {
+        double s = 0;
+        int n = 0;
+        for (int j = 0; j < cam.height; ++j)
+            for (int i = 0; i < cam.width; ++i) {
+                // pixels wholly on the sphere, away from its rim (r < 0.9 of the disc)
+                if (filtered.at(i, j)[3] < 1 || reference.at(i, j)[3] < 1) continue;
+                const Vec3 d = cam.ray(i + 0.5, j + 0.5).d;
+                if (std::hypot(d.x, d.y) > 0.9 * std::tan(std::asin(1.0 / 6))) continue;
+                const double e1 = a.at(i, j)[0] - reference.at(i, j)[0];
+                s += e1 * e1, ++n;
+            }
+        return std::sqrt(s / n);
+    };
+    const double f = rms(filtered), p = rms(aliased);
+    std::printf(
+        "one filtered ray vs 256 point samples per pixel: RMS %.3f (checker 0/2); one "
+        "point sample: %.3f\n",
+        f, p);
+    // Measured 0.039. With the differentials doubled the same comparison gives 0.081 (too
+    // blurred), halved 0.336 (aliased): the bound tells a factor of 2 either way.
+    EXPECT_LT(f, 0.06);
+    EXPECT_GT(p, 10 * f);
+}
+
 // A tessellated sphere (an OBJ without normals: smooth normals are computed) renders like
 // the analytic sphere.
 TEST(Render, ObjMeshWithComputedNormalsMatchesTheSphere) {
