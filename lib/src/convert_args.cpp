@@ -13,17 +13,6 @@ T parseOrThrow(const std::string& what, const std::string& v, F parse,
     return parseOption<T>(what, v, parse, names);
 }
 
-Orientation parseRotation(const std::string& s, bool flip, const std::string& option) {
-    Orientation o;
-    o.flip = flip;
-    if (s.empty()) return o;
-    const std::vector<double> v = parseNumberList(s, 1, 3, option, "yaw,pitch,roll");
-    o.yawDeg = v[0];
-    o.pitchDeg = v.size() > 1 ? v[1] : 0;
-    o.rollDeg = v.size() > 2 ? v[2] : 0;
-    return o;
-}
-
 }  // namespace
 
 std::vector<double> parseNumberList(const std::string& s, size_t minCount, size_t maxCount,
@@ -47,6 +36,17 @@ std::vector<double> parseNumberList(const std::string& s, size_t minCount, size_
     if (v.size() < minCount || v.size() > maxCount)
         throw Error(ErrorKind::Usage, option + " takes " + form + " (got '" + s + "')");
     return v;
+}
+
+Orientation parseRotation(const std::string& s, bool flip, const std::string& option) {
+    Orientation o;
+    o.flip = flip;
+    if (s.empty()) return o;
+    const std::vector<double> v = parseNumberList(s, 1, 3, option, "yaw,pitch,roll");
+    o.yawDeg = v[0];
+    o.pitchDeg = v.size() > 1 ? v[1] : 0;
+    o.rollDeg = v.size() > 2 ? v[2] : 0;
+    return o;
 }
 
 const std::vector<std::string>& conventionNames() {

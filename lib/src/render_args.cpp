@@ -16,15 +16,7 @@ RenderOptions commonOptions(const RenderArgs& a) {
     o.input = a.input;
     o.output = a.output;
     o.from = parseLayoutHints(a.from, a.fromConvention, a.fromArrangement);
-    Orientation r;
-    if (!a.rotate.empty()) {
-        const auto v = parseNumberList(a.rotate, 1, 3, "--rotate", "yaw,pitch,roll");
-        r.yawDeg = v[0];
-        r.pitchDeg = v.size() > 1 ? v[1] : 0;
-        r.rollDeg = v.size() > 2 ? v[2] : 0;
-    }
-    r.flip = a.flip;
-    o.rotate = r;
+    o.rotate = parseRotation(a.rotate, a.flip, "--rotate");
     o.exposure = a.exposure;
     o.nan = parseOption<NanPolicy>("--nan", a.nan, parseNanPolicy, {"keep", "zero", "neighbors"});
     o.filter = parseOption<Filter>("--filter", a.filter, parseFilter, filterNames());

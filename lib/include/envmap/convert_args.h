@@ -35,6 +35,9 @@ LayoutHints parseLayoutHints(const std::string& from, const std::string& convent
 std::vector<double> parseNumberList(const std::string& text, size_t minCount, size_t maxCount,
                                     const std::string& option, const std::string& form);
 
+// "yaw[,pitch[,roll]]" in degrees ("" = none) and --flip -> an Orientation.
+Orientation parseRotation(const std::string& text, bool flip, const std::string& option);
+
 // "512", "512M", "2G" (MiB by default) -> bytes.
 size_t parseByteSize(const std::string& text, const std::string& option);
 
