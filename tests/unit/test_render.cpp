@@ -42,6 +42,15 @@ Env makeEnv(const std::function<void(Vec3, float*)>& f, int size = 256) {
     return e;
 }
 
+// 0 and 2 (mean 1) in cells of pi/n in longitude and latitude.
+std::function<void(Vec3, float*)> checkerboard(int n) {
+    return [n](Vec3 d, float* o) {
+        const double lon = std::atan2(d.x, d.z), lat = std::asin(std::clamp(d.y, -1.0, 1.0));
+        const int k = int(std::floor(lon / (kPi / n))) + int(std::floor(lat / (kPi / n)));
+        o[0] = o[1] = o[2] = (k & 1) ? 2.0f : 0.0f;
+    };
+}
+
 double degrees(double rad) {
     return rad * 180 / kPi;
 }
@@ -257,12 +266,7 @@ TEST(Render, SilhouetteCoverageIsTheDiscArea) {
 // A small distant sphere reflects the whole sphere of directions in a few pixels: the
 // ray-differential footprint averages a fine checkerboard, point sampling aliases.
 TEST(Render, DistantSphereDoesNotAlias) {
-    auto checker = [](Vec3 d, float* o) {
-        const double lon = std::atan2(d.x, d.z), lat = std::asin(std::clamp(d.y, -1.0, 1.0));
-        const int k = int(std::floor(lon / (kPi / 64))) + int(std::floor(lat / (kPi / 64)));
-        o[0] = o[1] = o[2] = (k & 1) ? 2.0f : 0.0f;
-    };
-    const Env e = makeEnv(checker, 256);
+    const Env e = makeEnv(checkerboard(64), 256);
     Camera cam;
     cam.eye = {0, 0, 40};
     cam.fovDeg = 4;
@@ -301,12 +305,7 @@ TEST(Render, DistantSphereDoesNotAlias) {
 // matches the mean of 16 x 16 point-sampled rays over the pixel (the box the area filter
 // stands for) on a sphere whose reflection minifies a checkerboard several times.
 TEST(Render, RayDifferentialFootprintIsThePixel) {
-    auto checker = [](Vec3 d, float* o) {
-        const double lon = std::atan2(d.x, d.z), lat = std::asin(std::clamp(d.y, -1.0, 1.0));
-        const int k = int(std::floor(lon / (kPi / 48))) + int(std::floor(lat / (kPi / 48)));
-        o[0] = o[1] = o[2] = (k & 1) ? 2.0f : 0.0f;
-    };
-    const Env e = makeEnv(checker, 512);
+    const Env e = makeEnv(checkerboard(48), 512);
     Camera cam;
     cam.eye = {0, 0, 6};
     cam.fovDeg = 22;
