@@ -15,6 +15,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "stopwatch.h"
+
 namespace fs = std::filesystem;
 
 namespace envmap {
@@ -178,7 +180,7 @@ BatchResult runBatch(const std::vector<BatchJob>& all, const BatchOptions& o) {
         r.failed += jr.status == JobStatus::Failed;
         r.notRun += jr.status == JobStatus::NotRun || jr.status == JobStatus::WouldRun;
     }
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.seconds = detail::secondsSince(t0);
     return r;
 }
 

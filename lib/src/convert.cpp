@@ -7,6 +7,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "stopwatch.h"
+
 namespace fs = std::filesystem;
 namespace envmap {
 
@@ -30,10 +32,6 @@ std::optional<NanPolicy> parseNanPolicy(const std::string& n) {
 }
 
 namespace {
-
-double seconds(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Angular size of a texel at the layout's centre direction (+Z in its frame).
 double centreTexelAngle(const Layout& L) {
@@ -198,7 +196,7 @@ ConvertReport convertFile(const ConvertOptions& o) {
     // Colour: to scene-linear before any filtering.
     Image src = readLinearEnvironment(o.input, o.from, o.maxBytes, o.colourspaceIn, o.ocioConfig,
                                       &rep.source, &rep.inputInfo);
-    rep.secondsRead = seconds(t0);
+    rep.secondsRead = detail::secondsSince(t0);
     const bool integerInput =
         rep.inputInfo.type == PixelType::UInt8 || rep.inputInfo.type == PixelType::UInt16;
     rep.nonFinite = handleNonFinite(src, o.nan);
@@ -233,7 +231,7 @@ ConvertReport convertFile(const ConvertOptions& o) {
 
     auto t1 = std::chrono::steady_clock::now();
     ResampleResult r = resample(src, *from, *to, o.resample);
-    rep.secondsResample = seconds(t1);
+    rep.secondsResample = detail::secondsSince(t1);
     src = Image();  // release the input before encoding and writing
     rep.fluxIn = r.fluxIn;
     rep.fluxOut = r.fluxOut;
@@ -254,7 +252,7 @@ ConvertReport convertFile(const ConvertOptions& o) {
         writeParaboloidHalves(o.output, out, wo);
     else
         writeImage(o.output, out, wo);
-    rep.secondsWrite = seconds(t2);
+    rep.secondsWrite = detail::secondsSince(t2);
     rep.outputs = outputs;
     return rep;
 }

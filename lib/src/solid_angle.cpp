@@ -134,7 +134,7 @@ void SymmetricTexelCache::row(int j, double* out) const {
     const int b = std::min(j, n_ - 1 - j);
     // Columns a < b read the table's column b, a >= b its row b; the face's right half
     // mirrors the left.
-    for (int a = 0; a < half_ && a < n_; ++a) {
+    for (int a = 0; a < half_; ++a) {
         const double v = a < b ? table_[static_cast<size_t>(a) * half_ + b]
                                : table_[static_cast<size_t>(b) * half_ + a];
         out[a] = v;

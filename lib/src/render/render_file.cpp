@@ -5,14 +5,11 @@
 
 #include <chrono>
 
+#include "../stopwatch.h"
+
 namespace envmap {
-namespace {
 
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
+using detail::secondsSince;
 
 RenderReport renderFile(const RenderOptions& o) {
     RenderReport rep;
