@@ -1,32 +1,53 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages envmap needs, only those that are missing, so it is a
 # no-op (and needs no network) on a machine that already has them.
-# --browser also installs Debian's chromium, for the test that opens the analysis report
-# in a real headless browser (scripts/test.sh asks for it; the quick start does not).
+#
+#   install-deps.sh           what building the library and the CLI needs (the quick start)
+#   install-deps.sh --tests   that, plus what the test suite and benchmarks need: GoogleTest,
+#                             Google Benchmark, and the real peers the tests run (chromium,
+#                             OpenImageIO's and OpenEXR's command-line tools)
+#
+# openimageio-tools is in the first group although envmap runs none of its programs:
+# Debian's OpenImageIO CMake config imports their targets (OpenImageIO::iconvert, ...) and
+# fails the configure step when the binaries are absent; libopenimageio-dev does not
+# depend on it.
 set -euo pipefail
-pkgs=(build-essential cmake ninja-build pkg-config git
-      libopenimageio-dev libopenexr-dev libimath-dev libopencolorio-dev
-      libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
-      libtinyobjloader-dev fonts-dejavu-core)
-missing=()
-for p in "${pkgs[@]}"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-# The browser with its recommended packages (fonts, Mesa), as the report test was run.
-browser=()
-if [[ "${1:-}" == "--browser" ]]; then
-    dpkg-query -W -f='${Status}' chromium 2>/dev/null | grep -q "install ok installed" ||
-        browser=(chromium)
+build=(build-essential cmake ninja-build pkg-config
+       libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libopencolorio-dev
+       libcli11-dev nlohmann-json3-dev libtinyobjloader-dev fonts-dejavu-core)
+# Installed without their recommended packages: nothing here needs them.
+tests=(libgtest-dev libbenchmark-dev openexr bc)
+# Installed with their recommended packages (fonts, Mesa), as the browser tests were run.
+peers=(chromium)
+
+want_tests=0
+case "${1:-}" in
+    "") ;;
+    --tests) want_tests=1 ;;
+    *) echo "usage: $0 [--tests]" >&2; exit 2 ;;
+esac
+
+missing() {
+    for p in "$@"; do
+        dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || echo "$p"
+    done
+}
+mapfile -t plain < <(missing "${build[@]}")
+with_recommends=()
+if ((want_tests)); then
+    mapfile -t -O "${#plain[@]}" plain < <(missing "${tests[@]}")
+    mapfile -t with_recommends < <(missing "${peers[@]}")
 fi
+((${#plain[@]} + ${#with_recommends[@]})) || exit 0
+
 SUDO=""
 [[ $(id -u) -ne 0 ]] && SUDO="sudo"
-if ((${#missing[@]} + ${#browser[@]})); then
-    echo "envmap: installing ${missing[*]} ${browser[*]}" >&2
-    $SUDO apt-get update -qq
+echo "envmap: installing ${plain[*]} ${with_recommends[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+if ((${#plain[@]})); then
+    $SUDO apt-get install -y -qq --no-install-recommends "${plain[@]}" >/dev/null
 fi
-if ((${#missing[@]})); then
-    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
-if ((${#browser[@]})); then
-    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${browser[@]}" >/dev/null
+if ((${#with_recommends[@]})); then
+    $SUDO apt-get install -y -qq "${with_recommends[@]}" >/dev/null
 fi

@@ -2,7 +2,7 @@
 # The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer, in build-asan/.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-"$root/scripts/install-deps.sh"
+"$root/scripts/install-deps.sh" --tests
 build="$root/build-asan"
 # shellcheck source=scripts/generator.sh
 source "$root/scripts/generator.sh"

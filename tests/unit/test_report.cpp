@@ -111,7 +111,7 @@ TEST(Report, PageTablePicturesAndPlot) {
     const char* chromium = "/usr/bin/chromium";
     if (!fs::exists(chromium)) {
         fs::remove_all(dir);
-        GTEST_SKIP() << "chromium is not installed (scripts/install-deps.sh --browser): the "
+        GTEST_SKIP() << "chromium is not installed (scripts/install-deps.sh --tests): the "
                         "page was checked, not opened in a browser";
     }
     // The page as a browser loads it: a copy with a script that counts the images that

@@ -1,0 +1,153 @@
+#!/usr/bin/env bash
+# Runs the README's two quick-start commands, read from README.md as written there, each
+# in its own throwaway minimal Debian 12 (debootstrap --variant=minbase bookworm) that
+# holds nothing but a fresh clone of this repository's HEAD: what a newcomer's machine
+# sees. Packages the developers' machines happen to have cannot hide a missing install
+# step here.
+#
+#   fresh-machine-check.sh [--no-cache] [--keep-log DIR]
+#
+# The debootstrap base is cached as a tarball in $ENVMAP_FRESH_CACHE (default
+# /var/cache/envmap-fresh) and reused; --no-cache builds it from nothing (and refreshes
+# the cache). The mirror and the apt sources are the host's own Debian entries. Needs
+# root (chroot); mounts only /proc in each chroot and unmounts everything under its work
+# folder before deleting it, never deleting across a mount point.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+use_cache=1
+logdir=""
+while (($#)); do
+    case "$1" in
+        --no-cache) use_cache=0 ;;
+        --keep-log) logdir="$2"; shift ;;
+        *) echo "usage: $0 [--no-cache] [--keep-log DIR]" >&2; exit 2 ;;
+    esac
+    shift
+done
+if [[ $(id -u) -ne 0 ]]; then
+    echo "fresh-machine-check: needs root (it uses debootstrap and chroot)" >&2
+    exit 2
+fi
+
+# --- the commands, from the README's quick start: its first ```sh block ---
+mapfile -t commands < <(awk '
+    /^## Quick start/ { inside = 1; next }
+    inside && /^## / { exit }
+    inside && /^```sh/ { block = 1; next }
+    block && /^```/ { exit }
+    block && NF && $1 !~ /^#/ { print }
+' "$root/README.md")
+if ((${#commands[@]} != 2)); then
+    echo "fresh-machine-check: README.md's quick start should hold two commands in its first sh" \
+         "block, found ${#commands[@]}" >&2
+    exit 1
+fi
+
+# --- the host's Debian mirror (deb822 .sources or one-line .list entries) ---
+mirror=$(awk '/^URIs:/ && !m { m = $2 } /^Suites:/ && $0 ~ /[ \t]bookworm([ \t]|$)/ && m { print m; exit }
+              /^Types:/ { m = "" }' /etc/apt/sources.list.d/*.sources 2>/dev/null || true)
+if [[ -z "$mirror" ]]; then
+    mirror=$(awk '$1 == "deb" && $3 == "bookworm" { print $2; exit }' \
+                 /etc/apt/sources.list /etc/apt/sources.list.d/*.list 2>/dev/null || true)
+fi
+mirror=${mirror:-http://deb.debian.org/debian}
+
+if ! command -v debootstrap >/dev/null; then
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends debootstrap >/dev/null
+fi
+
+work=$(mktemp -d /var/tmp/envmap-fresh.XXXXXX)
+cache="${ENVMAP_FRESH_CACHE:-/var/cache/envmap-fresh}"
+base_tar="$cache/bookworm-minbase-$(printf '%s' "$mirror" | md5sum | cut -c1-8).tar"
+
+mounts_under() {  # mount points at or below $1, deepest first
+    awk -v p="$1" '$2 == p || index($2, p "/") == 1 { print $2 }' /proc/self/mounts | sort -r
+}
+stop_chroot() {  # kill what still runs inside the chroot $1, then unmount under it
+    local dir="$1" pid round found
+    for round in 1 2 3 4 5; do  # again, for children forked while the first were killed
+        found=0
+        for pid in /proc/[0-9]*; do
+            if [[ "$(readlink "$pid/root" 2>/dev/null)" == "$dir" ]]; then
+                kill -KILL "${pid#/proc/}" 2>/dev/null && found=1
+            fi
+        done
+        ((found)) || break
+        sleep 1
+    done
+    local m
+    for m in $(mounts_under "$dir"); do
+        umount "$m" 2>/dev/null || umount -l "$m"
+    done
+}
+cleanup() {
+    local status=$?
+    local d
+    for d in "$work"/machine-*; do
+        [[ -d "$d" ]] && stop_chroot "$d"
+    done
+    if [[ -n "$(mounts_under "$work")" ]]; then
+        echo "fresh-machine-check: still mounted under $work, not deleting it:" $(mounts_under "$work") >&2
+        exit 1
+    fi
+    rm -rf --one-file-system "$work"
+    exit "$status"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+started=$SECONDS
+if ((use_cache)) && [[ -f "$base_tar" ]]; then
+    echo "fresh-machine-check: debootstrap base from the cache ($base_tar)"
+else
+    echo "fresh-machine-check: debootstrap --variant=minbase bookworm from $mirror"
+    t=$SECONDS
+    debootstrap --variant=minbase bookworm "$work/base" "$mirror" >"$work/debootstrap.log" 2>&1 || {
+        tail -20 "$work/debootstrap.log" >&2
+        exit 1
+    }
+    mkdir -p "$cache"
+    tar -C "$work/base" -cf "$base_tar.tmp.$$" . && mv "$base_tar.tmp.$$" "$base_tar"
+    rm -rf --one-file-system "$work/base"
+    echo "fresh-machine-check: base made in $((SECONDS - t)) s"
+fi
+
+# One machine per command: each must stand alone on a new machine.
+failed=0
+for i in "${!commands[@]}"; do
+    cmd="${commands[$i]}"
+    dir="$work/machine-$i"
+    mkdir "$dir"
+    tar -C "$dir" -xf "$base_tar"
+    # The host's Debian sources (main, updates, security), as a fresh install has them.
+    rm -f "$dir/etc/apt/sources.list"
+    for f in /etc/apt/sources.list /etc/apt/sources.list.d/*.sources /etc/apt/sources.list.d/*.list; do
+        [[ -f "$f" ]] && grep -q "debian" "$f" && cp "$f" "$dir$f"
+    done
+    cp /etc/resolv.conf "$dir/etc/resolv.conf" 2>/dev/null || true
+    git clone -q "$root" "$dir/root/envmap"
+    mount -t proc proc "$dir/proc"
+    log="$work/command-$i.log"
+    echo "fresh-machine-check: [$((i + 1))/2] $cmd"
+    t=$SECONDS
+    # In the background, so that INT/TERM reach the trap (and the cleanup) at once.
+    chroot "$dir" /usr/bin/env -i HOME=/root LANG=C.UTF-8 TERM=dumb \
+        PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
+        /bin/bash -c "cd /root/envmap && $cmd" >"$log" 2>&1 &
+    rc=0
+    wait $! || rc=$?
+    elapsed=$((SECONDS - t))
+    size=$(du -sm --one-file-system "$dir" | cut -f1)
+    if ((rc == 0)); then
+        echo "fresh-machine-check: [$((i + 1))/2] passed in ${elapsed} s (machine ${size} MiB)"
+    else
+        echo "fresh-machine-check: [$((i + 1))/2] FAILED (exit $rc) after ${elapsed} s; its last lines:" >&2
+        tail -40 "$log" >&2
+        failed=1
+    fi
+    [[ -n "$logdir" ]] && mkdir -p "$logdir" && cp "$log" "$logdir/"
+    stop_chroot "$dir"
+    rm -rf --one-file-system "$dir"
+done
+echo "fresh-machine-check: done in $((SECONDS - started)) s"
+exit "$failed"
