@@ -5,6 +5,7 @@
 #include <envmap/error.h>
 #include <envmap/image_io.h>
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/mount.h>
