@@ -68,7 +68,7 @@ void addConvertOptions(CLI::App* c, CliConvertArgs& a, bool cube, bool latlong, 
     c->add_option("--from", a.from,
                   "input layout, overriding detection: " + joinNames(layoutNameList()));
     c->add_option("--from-convention", a.fromConvention,
-                  "input convention: gl, openexr, zup (default: detected, else gl)");
+                  "input convention: " + joinNames(conventionNames()) + " (default: detected, else gl)");
     c->add_option("--from-arrangement", a.fromArrangement,
                   "input cube arrangement (default: from the aspect ratio)");
     c->add_option("--size", a.size,
@@ -83,7 +83,7 @@ void addConvertOptions(CLI::App* c, CliConvertArgs& a, bool cube, bool latlong, 
     if (octa)
         c->add_flag("--equal-area", a.equalArea,
                     "equal-area octahedral (Clarberg; pbrt-v4's layout)");
-    c->add_option("--convention", a.convention, "output convention: gl (default), openexr, zup");
+    c->add_option("--convention", a.convention, "output convention (tool preset): " + joinNames(conventionNames()) + " (default gl)");
     c->add_option("--rotate", a.rotate, "rotate the environment: yaw,pitch,roll in degrees");
     c->add_flag("--flip", a.flip, "mirror the environment (inside/outside view)");
     c->add_option("--exposure", a.exposure, "exposure change in stops");
@@ -161,7 +161,7 @@ void addRenderOptions(CLI::App* c, CliRenderArgs& a, bool perspective) {
         ->required();
     c->add_option("--from", a.from,
                   "input layout, overriding detection: " + joinNames(layoutNameList()));
-    c->add_option("--from-convention", a.fromConvention, "input convention: gl, openexr, zup");
+    c->add_option("--from-convention", a.fromConvention, "input convention: " + joinNames(conventionNames()));
     c->add_option("--from-arrangement", a.fromArrangement, "input cube arrangement");
     if (perspective) {
         c->add_option("--yaw", a.yaw,
@@ -245,7 +245,7 @@ int runRender(const CliRenderArgs& a, bool perspective) {
 }
 
 struct AnalyzeArgs {
-    std::string subject, convention = "gl", arrangement = "hcross", from, fromConvention,
+    std::string subject, convention, arrangement, from, fromConvention,
                          fromArrangement, match, matchBy = "worst", quantity = "solid-angle",
                          heatmap, heatmapSphere, report, layouts;
     int size = 0, width = 0, threads = 0, sphereWidth = 1024;
@@ -266,10 +266,9 @@ int runAnalyze(const AnalyzeArgs& a) {
     AnalyzeOptions o;
     o.subject = a.subject;
     o.size = a.width > 0 ? a.width / 2 : a.size;
-    o.convention =
-        parseOption<Convention>("--convention", a.convention, parseConvention, conventionNames());
-    o.arrangement = parseOption<CubeArrangement>("--arrangement", a.arrangement, parseArrangement,
-                                                 arrangementNames());
+    const PresetChoice preset = parsePreset(a.convention, a.arrangement);
+    o.convention = preset.convention;
+    o.arrangement = preset.arrangement;
     o.hints = parseLayoutHints(a.from, a.fromConvention, a.fromArrangement);
     if (!a.match.empty())
         o.match = parseOption<LayoutKind>("--match", a.match, parseLayoutName, layoutNameList());
@@ -312,7 +311,7 @@ int runAnalyze(const AnalyzeArgs& a) {
 }
 
 struct CompareArgs {
-    std::string a, b, fromA, fromB, via, convention = "gl", arrangement = "hcross", diff;
+    std::string a, b, fromA, fromB, via, convention, arrangement, diff;
     int grid = 0, size = 0, diffWidth = 1024, threads = 0;
     double peak = 0, failAbove = -1;
     bool json = false, force = false;
@@ -441,7 +440,7 @@ int main(int argc, char** argv) {
     info->add_option("FILE", infoPath, "environment map (or a {face} / {half} pattern)")
         ->required();
     info->add_option("--from", infoFrom, "layout, overriding detection");
-    info->add_option("--from-convention", infoConv, "convention: gl, openexr, zup");
+    info->add_option("--from-convention", infoConv, "convention: " + joinNames(conventionNames()));
     info->add_option("--from-arrangement", infoArr, "cube arrangement");
     info->add_flag("--json", infoJson, "JSON on stdout");
 
@@ -488,7 +487,7 @@ int main(int argc, char** argv) {
                     "a layout (" + joinNames(layoutNameList()) + ") or an environment-map file");
     anc->add_option("--size", an.size, "layout size (lat-long height; face / disc / square side)");
     anc->add_option("--width", an.width, "lat-long width (height = width / 2)");
-    anc->add_option("--convention", an.convention, "gl (default), openexr, zup");
+    anc->add_option("--convention", an.convention, joinNames(conventionNames()) + " (default gl)");
     anc->add_option("--arrangement", an.arrangement, "cube arrangement (default hcross)");
     anc->add_option("--from", an.from, "a file's layout, overriding detection");
     anc->add_option("--from-convention", an.fromConvention, "a file's convention");
@@ -551,14 +550,14 @@ int main(int argc, char** argv) {
     bc->add_flag("-q,--quiet", ba.quiet, "print nothing but errors");
 
     GenerateOptions gen;
-    std::string genLayout = "latlong", genConv = "gl", genArr = "hcross", genSun;
+    std::string genLayout = "latlong", genConv, genArr, genSun;
     double sunElev = -1, sunAzim = -1000;
     auto* g =
         app.add_subcommand("generate", "render a procedural HDR sky with a sun into any layout");
     g->add_option("OUTPUT", gen.output, "output file")->required();
     g->add_option("--layout", genLayout, "layout: " + joinNames(layoutNameList()));
     g->add_option("--size", gen.size, "size (lat-long height; face / disc / square side)");
-    g->add_option("--convention", genConv, "gl, openexr, zup");
+    g->add_option("--convention", genConv, joinNames(conventionNames()) + " (default gl)");
     g->add_option("--arrangement", genArr, "cube arrangement");
     g->add_option("--sun-elevation", sunElev, "sun elevation in degrees");
     g->add_option("--sun-azimuth", sunAzim, "sun azimuth in degrees from +Z towards +X");
@@ -566,7 +565,8 @@ int main(int argc, char** argv) {
     g->add_flag("--grid", gen.sky.orientationGrid,
                 "draw a 15-degree grid and coloured axis markers");
     g->add_option("--supersample", gen.supersample, "samples per texel axis");
-    bool genForce = false;
+    bool genForce = false, genQuiet = false;
+    g->add_flag("-q,--quiet", genQuiet, "print nothing but errors");
     std::string genFormat = "auto";
     g->add_flag("--force", genForce, "replace an existing output");
     g->add_option("--format", genFormat, "output pixel type: auto, half, float");
@@ -614,10 +614,9 @@ int main(int argc, char** argv) {
             o.hints = parseLayoutHints(rt.fromA, "", "");
             o.via = parseOption<LayoutKind>("--via", rt.via, parseLayoutName, layoutNameList());
             o.size = rt.size;
-            o.convention = parseOption<Convention>("--convention", rt.convention, parseConvention,
-                                                   conventionNames());
-            o.arrangement = parseOption<CubeArrangement>("--arrangement", rt.arrangement,
-                                                         parseArrangement, arrangementNames());
+            const PresetChoice preset = parsePreset(rt.convention, rt.arrangement);
+            o.convention = preset.convention;
+            o.arrangement = preset.arrangement;
             o.compare = compareOptions(rt);
             o.difference = differenceOutput(rt);
             return printComparison(roundTripFile(o), rt);
@@ -625,10 +624,9 @@ int main(int argc, char** argv) {
         if (*g) {
             gen.layout.kind =
                 parseOption<LayoutKind>("--layout", genLayout, parseLayoutName, layoutNameList());
-            gen.layout.convention = parseOption<Convention>("--convention", genConv,
-                                                            parseConvention, conventionNames());
-            gen.layout.arrangement = parseOption<CubeArrangement>(
-                "--arrangement", genArr, parseArrangement, arrangementNames());
+            const PresetChoice preset = parsePreset(genConv, genArr);
+            gen.layout.convention = preset.convention;
+            gen.layout.arrangement = preset.arrangement;
             if (gen.size <= 0) throw Error(ErrorKind::Usage, "--size must be positive");
             if (sunElev > -1 || sunAzim > -1000) {
                 const double e = (sunElev > -1 ? sunElev : 35.0) * kPi / 180,
@@ -640,7 +638,8 @@ int main(int argc, char** argv) {
             gen.write.type =
                 parseOption<PixelType>("--format", genFormat, parsePixelType, pixelTypeNames());
             const auto flux = generateFile(gen);
-            std::printf("%s (flux %.4f %.4f %.4f)\n", gen.output.c_str(), flux[0], flux[1],
+            if (!genQuiet)
+                std::printf("%s (flux %.4f %.4f %.4f)\n", gen.output.c_str(), flux[0], flux[1],
                         flux[2]);
             return 0;
         }

@@ -49,10 +49,6 @@ Orientation parseRotation(const std::string& s, bool flip, const std::string& op
     return o;
 }
 
-const std::vector<std::string>& conventionNames() {
-    static const std::vector<std::string> v = {"gl", "openexr", "zup"};
-    return v;
-}
 const std::vector<std::string>& arrangementNames() {
     static const std::vector<std::string> v = {"hcross", "vcross", "hstrip", "vstrip",
                                                "3x2",    "exr",    "faces"};
@@ -104,6 +100,21 @@ size_t parseByteSize(const std::string& s, const std::string& option) {
     return static_cast<size_t>(v * mul);
 }
 
+PresetChoice parsePreset(const std::string& conv, const std::string& arr, const std::string& p) {
+    PresetChoice c;
+    if (!arr.empty())
+        c.arrangement = parseOrThrow<CubeArrangement>(p + "arrangement", arr, parseArrangement,
+                                                      arrangementNames());
+    if (!conv.empty())
+        c.convention = parseOrThrow<Convention>(p + "convention", conv, parseConvention,
+                                                conventionNames());
+    if (arr.empty() && c.convention == Convention::OpenEXR)
+        c.arrangement = CubeArrangement::OpenEXR;
+    if (conv.empty() && c.arrangement == CubeArrangement::OpenEXR)
+        c.convention = Convention::OpenEXR;
+    return c;
+}
+
 LayoutHints parseLayoutHints(const std::string& from, const std::string& conv,
                              const std::string& arr, const std::string& p) {
     LayoutHints h;
@@ -132,8 +143,9 @@ ConvertOptions toConvertOptions(LayoutKind to, const ConvertArgs& a, const std::
         if (a.width % 2) throw Error(ErrorKind::Usage, p + "width must be even (lat-long is 2:1)");
         o.size = a.width / 2;
     }
-    o.toConvention = parseOrThrow<Convention>(p + "convention", a.convention, parseConvention,
-                                              conventionNames());
+    if (!a.convention.empty())
+        o.toConvention = parseOrThrow<Convention>(p + "convention", a.convention,
+                                                  parseConvention, conventionNames());
     if (!a.arrangement.empty() && a.arrangement != "faces")
         o.toArrangement = parseOrThrow<CubeArrangement>(p + "arrangement", a.arrangement,
                                                         parseArrangement, arrangementNames());

@@ -56,6 +56,11 @@ void fitLayout(LayoutSpec& s, bool arrangementGiven, const std::string& path) {
                         path + ": " + size + " is no cube arrangement (4:3, 3:4, 6:1, 1:6, 3:2)");
     }
     try {
+        s.conventionFrame();
+    } catch (const Error& e) {
+        throw Error(ErrorKind::Usage, path + ": " + e.what());
+    }
+    try {
         makeLayout(s);
     } catch (const Error& e) {
         throw Error(ErrorKind::Input,
@@ -87,8 +92,12 @@ Detection detectLayout(const Image& img, const std::string& path, const LayoutHi
         kind = parseLayoutName(meta("envmap:layout"));
         if (kind) reason = "envmap:layout metadata";
     }
-    if (!conv && !meta("envmap:convention").empty())
+    if (!conv && !meta("envmap:convention").empty()) {
         conv = parseConvention(meta("envmap:convention"));
+        // envmap 0.1 wrote no version; its gl pictures were the mirror images of today's.
+        if (conv == Convention::GL && meta("envmap:conventionVersion").empty())
+            conv = Convention::LegacyGL;
+    }
     if (!arr && !meta("envmap:arrangement").empty())
         arr = parseArrangement(meta("envmap:arrangement"));
     const std::string tf = meta("textureformat");
@@ -130,7 +139,8 @@ Detection detectLayout(const Image& img, const std::string& path, const LayoutHi
         }
     }
     s.kind = *kind;
-    s.convention = conv.value_or(Convention::GL);
+    s.convention = conv.value_or(arr == CubeArrangement::OpenEXR ? Convention::OpenEXR
+                                                                 : Convention::GL);
     s.arrangement = arr.value_or(CubeArrangement::HCross);
     fitLayout(s, arr.has_value(), path);
     det.reason = reason;
@@ -142,8 +152,9 @@ void checkLayoutShape(int w, int h, const std::string& path, const LayoutHints& 
     if (hints.kind) {
         LayoutSpec s;
         s.kind = *hints.kind, s.width = w, s.height = h;
-        s.convention = hints.convention.value_or(Convention::GL);
         s.arrangement = hints.arrangement.value_or(CubeArrangement::HCross);
+        s.convention = hints.convention.value_or(
+            s.arrangement == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL);
         fitLayout(s, hints.arrangement.has_value(), path);
         return;
     }
@@ -159,6 +170,8 @@ void checkLayoutShape(int w, int h, const std::string& path, const LayoutHints& 
 void tagLayout(Image& img, const LayoutSpec& spec) {
     img.metadata["envmap:layout"] = layoutName(spec.kind);
     img.metadata["envmap:convention"] = conventionName(spec.convention);
+    // Version 2: the physically right presets (docs/conventions.md); absent in 0.1's files.
+    img.metadata["envmap:conventionVersion"] = "2";
     if (spec.kind == LayoutKind::Cube)
         img.metadata["envmap:arrangement"] = arrangementName(spec.arrangement);
     else

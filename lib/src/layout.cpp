@@ -47,23 +47,46 @@ const std::vector<LayoutKind>& allLayoutKinds() {
     return all;
 }
 
+namespace {
+struct ConventionEntry {
+    Convention convention;
+    const char* name;
+    const char* aliases[4];
+};
+// One table: the name written into files and printed first, then what else parses.
+constexpr ConventionEntry kConventions[] = {
+    {Convention::GL, "gl", {"opengl", "cmft", "py360convert", nullptr}},
+    {Convention::FFmpeg, "ffmpeg", {"v360", nullptr}},
+    {Convention::OpenEXR, "openexr", {"exr", "oiio", "openimageio"}},
+    {Convention::Blender, "blender", {"cycles", nullptr}},
+    {Convention::HDRShop, "hdrshop", {nullptr}},
+    {Convention::LegacyGL, "envmap0-gl", {nullptr}},
+    {Convention::LegacyZUp, "envmap0-zup", {"zup", "z-up", nullptr}},
+};
+}  // namespace
+
 const char* conventionName(Convention c) {
-    switch (c) {
-        case Convention::GL:
-            return "gl";
-        case Convention::OpenEXR:
-            return "openexr";
-        case Convention::ZUp:
-            return "zup";
-    }
+    for (const auto& e : kConventions)
+        if (e.convention == c) return e.name;
     return "?";
 }
 
 std::optional<Convention> parseConvention(const std::string& name) {
-    if (name == "gl" || name == "opengl") return Convention::GL;
-    if (name == "openexr" || name == "exr" || name == "oiio") return Convention::OpenEXR;
-    if (name == "zup" || name == "z-up") return Convention::ZUp;
+    for (const auto& e : kConventions) {
+        if (name == e.name) return e.convention;
+        for (const char* a : e.aliases)
+            if (a && name == a) return e.convention;
+    }
     return std::nullopt;
+}
+
+const std::vector<std::string>& conventionNames() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> v;
+        for (const auto& e : kConventions) v.push_back(e.name);
+        return v;
+    }();
+    return names;
 }
 
 const char* arrangementName(CubeArrangement a) {
@@ -174,55 +197,101 @@ std::string LayoutSpec::describe() const {
     return os.str();
 }
 
+Mat3 LayoutSpec::conventionFrame() const {
+    Mat3 mirrorX;
+    mirrorX.m[0][0] = -1;
+    const Mat3 identity;
+    const bool exrCube = kind == LayoutKind::Cube && arrangement == CubeArrangement::OpenEXR;
+    auto none = [&](const std::string& what) -> Error {
+        return Error(ErrorKind::Usage, std::string("the ") + conventionName(convention) +
+                                           " convention has no " + what);
+    };
+    if (exrCube && convention != Convention::OpenEXR && convention != Convention::LegacyGL &&
+        convention != Convention::LegacyZUp)
+        throw none("exr cube arrangement (it is OpenEXR's: use --convention openexr)");
+    switch (convention) {
+        case Convention::GL:
+            // OpenGL's left-handed picture frame (see FRAME in the header).
+            return kind == LayoutKind::LatLong || kind == LayoutKind::Cube ? mirrorX : identity;
+        case Convention::FFmpeg:
+            // v360 shares the OpenGL pictures; its "ball" is the mirror image of a real one.
+            if (kind == LayoutKind::LatLong || kind == LayoutKind::Cube ||
+                kind == LayoutKind::MirrorBall)
+                return mirrorX;
+            throw none(std::string(layoutName(kind)) +
+                       " layout (its presets here: latlong, cube, mirrorball)");
+        case Convention::OpenEXR:
+            if (kind == LayoutKind::Cube && !exrCube)
+                throw none(std::string(arrangementName(arrangement)) +
+                           " arrangement (OpenEXR's cube is the exr arrangement)");
+            return identity;
+        case Convention::Blender:
+            // Blender's Z-up world as glTF maps it, (x, y, z) -> (x, z, -y); its equirect is
+            // then the gl picture turned by yaw 90, its Mirror Ball the envmap ball.
+            if (kind == LayoutKind::LatLong) return Mat3::rotationY(0.5 * kPi) * mirrorX;
+            if (kind == LayoutKind::MirrorBall) return identity;
+            throw none(std::string(layoutName(kind)) +
+                       " layout (Blender's: latlong as its equirect, mirrorball)");
+        case Convention::HDRShop:
+            if (kind == LayoutKind::Cube || kind == LayoutKind::Angular) return identity;
+            throw none(std::string(layoutName(kind)) +
+                       " layout (verified for HDR Shop: angular probes, cube crosses)");
+        case Convention::LegacyGL:
+        case Convention::LegacyZUp:
+            return identity;
+    }
+    return identity;
+}
+
 Layout::Layout(const LayoutSpec& spec) : spec_(spec) {
     if (spec.width <= 0 || spec.height <= 0)
         throw Error(ErrorKind::Usage, std::string(layoutName(spec.kind)) + ": image size " +
                                           std::to_string(spec.width) + "x" +
                                           std::to_string(spec.height) + " is empty");
-    toWorld_ = spec.orientation.matrix();
+    toWorld_ = spec.orientation.matrix() * spec.conventionFrame();
     toLocal_ = toWorld_.transposed();
-    identityFrame_ = toWorld_.isIdentity();
+    Mat3 mirrorX;
+    mirrorX.m[0][0] = -1;
+    bool isMirrorX = true;
+    for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) isMirrorX = isMirrorX && toWorld_.m[i][k] == mirrorX.m[i][k];
+    frame_ = toWorld_.isIdentity() ? Frame::Identity
+             : isMirrorX           ? Frame::MirrorX
+                                   : Frame::General;
 }
 
 bool Layout::direction(Vec2 p, Vec3* d) const {
     Vec3 local;
     if (!localDirection(p, &local)) return false;
-    *d = identityFrame_ ? local : toWorld_ * local;
+    *d = toWorld(local);
     return true;
 }
 
-Vec2 Layout::position(Vec3 d) const {
-    return localPosition(identityFrame_ ? d : toLocal_ * d);
-}
+Vec2 Layout::position(Vec3 d) const { return localPosition(toLocal(d)); }
 
 Jacobian Layout::jacobian(Vec2 p) const {
     Jacobian j = localJacobian(p);
-    if (!identityFrame_) j = {toWorld_ * j.dx, toWorld_ * j.dy};
-    return j;
+    return {toWorld(j.dx), toWorld(j.dy)};
 }
 
 bool Layout::directionAndJacobian(Vec2 p, Vec3* d, Jacobian* j) const {
     if (!localDirectionAndJacobian(p, d, j)) return false;
-    if (!identityFrame_) *d = toWorld_ * *d, *j = {toWorld_ * j->dx, toWorld_ * j->dy};
+    *d = toWorld(*d), *j = {toWorld(j->dx), toWorld(j->dy)};
     return true;
 }
 
 double Layout::tap(Vec2 q, int c, Vec3* d) const {
     const double w = localTap(q, c, d);
-    if (w > 0 && !identityFrame_) *d = toWorld_ * *d;
+    if (w > 0) *d = toWorld(*d);
     return w;
 }
 
 Jacobian Layout::jacobianAt(Vec3 d) const {
-    if (identityFrame_) return localJacobianAt(d);
-    Jacobian j = localJacobianAt(toLocal_ * d);
-    return {toWorld_ * j.dx, toWorld_ * j.dy};
+    Jacobian j = localJacobianAt(toLocal(d));
+    return {toWorld(j.dx), toWorld(j.dy)};
 }
 
-Vec3 Layout::extendedDirection(Vec2 p, int c) const {
-    Vec3 local = localExtended(p, c);
-    return identityFrame_ ? local : toWorld_ * local;
-}
+Vec3 Layout::extendedDirection(Vec2 p, int c) const { return toWorld(localExtended(p, c)); }
 
 Jacobian Layout::localJacobian(Vec2 p) const {
     const double h = 1e-4;

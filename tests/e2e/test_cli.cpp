@@ -140,29 +140,39 @@ TEST(Cli, OpenEXRPairsConvertIntoEachOther) {
 }
 
 TEST(Cli, GraceProbeMatchesHdrShopCross) {
+    // The hdrshop preset reproduces HDR Shop's own cross of the probe; the default (gl)
+    // cross is its mirror image (HDR Shop's tiles are mirror images of the inside views),
+    // so it must be far from it.
     REQUIRE_SHARED()
     const std::string probe = sharedPath("maps/debevec/grace_probe.hdr"),
                       cross = sharedPath("maps/debevec/grace_cross.hdr");
     WorkDir w;
-    CliRun r = run("to-cube " + probe + " " +
-                   w / "cross.hdr --from angular --arrangement vcross --size 256 --exposure 2");
-    ASSERT_EQ(r.code, 0) << r.err;
-    Image ours = readImage(w / "cross.hdr"), theirs = readImage(cross);
+    auto convert = [&](const std::string& preset, const std::string& out) {
+        CliRun r = run("to-cube " + probe + " " + w / out +
+                       " --from angular --arrangement vcross --size 256 --exposure 2" + preset);
+        EXPECT_EQ(r.code, 0) << r.err;
+        return readImage(w / out);
+    };
+    Image ours = convert(" --convention hdrshop", "cross.hdr"),
+          physical = convert("", "cross_gl.hdr"), theirs = readImage(cross);
     ASSERT_EQ(ours.width, theirs.width);
     ASSERT_EQ(ours.height, theirs.height);
     auto L = makeLayout(
-        LayoutSpec::withSize(LayoutKind::Cube, 256, Convention::GL, CubeArrangement::VCross));
+        LayoutSpec::withSize(LayoutKind::Cube, 256, Convention::HDRShop, CubeArrangement::VCross));
     std::vector<bool> faces(size_t(L->width()) * L->height());
     for (int j = 0; j < L->height(); ++j)
         for (int i = 0; i < L->width(); ++i)
             faces[size_t(j) * L->width() + i] = L->chart({i + 0.5, j + 0.5}) >= 0;
     const double e = relRmse(ours, theirs, *L, &faces), t = toneRmse(ours, theirs, *L, &faces);
+    const double eGl = relRmse(physical, theirs, *L, &faces),
+                 tGl = toneRmse(physical, theirs, *L, &faces);
     std::printf(
-        "[e2e] grace_probe (angular) -> vcross vs HDR Shop grace_cross: rel. RMSE %.4f, "
-        "tone-mapped %.4f\n",
-        e, t);
+        "[e2e] grace_probe (angular) -> vcross vs HDR Shop grace_cross: --convention hdrshop "
+        "rel. RMSE %.4f, tone-mapped %.4f; default gl (mirror image) %.4f, %.4f\n",
+        e, t, eGl, tGl);
     EXPECT_LT(e, 0.05);
     EXPECT_LT(t, 0.01);
+    EXPECT_GT(tGl, 10 * t);
 }
 
 TEST(Cli, PolyHavenMapsRoundTripThroughACube) {

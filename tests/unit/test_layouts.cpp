@@ -70,7 +70,7 @@ TEST(Layouts, PositionDirectionPositionRoundTrip) {
             worst = std::max(worst, std::hypot(p.x - q.x, p.y - q.y));
             ++tested;
         }
-        EXPECT_GT(tested, 50000) << name(spec);
+        EXPECT_GT(tested, 45000) << name(spec);  // crosses: half the image is faces
         EXPECT_LT(worst, 1e-6) << name(spec);
     }
 }
@@ -96,15 +96,26 @@ void expectKnown(const LayoutSpec& spec, const std::vector<Known>& known) {
 
 TEST(Layouts, KnownDirectionsLandOnKnownPixels) {
     const int n = 64;
-    // Lat-long (size = height, width = 2n): gl puts +Z in the centre, +X at u = 0.75.
+    // Lat-long (size = height, width = 2n): gl puts +Z in the centre and, read like a photo
+    // from inside (right-handed, +Y up), +X on its left at u = 0.25.
     expectKnown(LayoutSpec::withSize(LayoutKind::LatLong, n), {{{0, 0, 1}, {1.0, 0.5}},
-                                                               {{1, 0, 0}, {1.5, 0.5}},
-                                                               {{-1, 0, 0}, {0.5, 0.5}},
+                                                               {{1, 0, 0}, {0.5, 0.5}},
+                                                               {{-1, 0, 0}, {1.5, 0.5}},
                                                                {{0, 0, -1}, {0.0, 0.5}},
                                                                {{0, 1, 0}, {1.0, 0.0}},
                                                                {{0, -1, 0}, {1.0, 1.0}},
-                                                               {{1, 1, 0}, {1.5, 0.25}}});
-    // openexr: mirrored (+X at u = 0.25) and edge-sampled: u = (x - 0.5)/(w - 1).
+                                                               {{1, 1, 0}, {0.5, 0.25}}});
+    // envmap 0.1's gl: the mirror image, +X at u = 0.75.
+    expectKnown(LayoutSpec::withSize(LayoutKind::LatLong, n, Convention::LegacyGL),
+                {{{0, 0, 1}, {1.0, 0.5}}, {{1, 0, 0}, {1.5, 0.5}}, {{1, 1, 0}, {1.5, 0.25}}});
+    // Blender: its +X (envmap +X) at the centre, its +Y (envmap -Z) at u = 0.25.
+    expectKnown(LayoutSpec::withSize(LayoutKind::LatLong, n, Convention::Blender),
+                {{{1, 0, 0}, {1.0, 0.5}},
+                 {{0, 0, -1}, {0.5, 0.5}},
+                 {{0, 0, 1}, {1.5, 0.5}},
+                 {{0, 1, 0}, {1.0, 0.0}},
+                 {{1, 1, 0}, {1.0, 0.25}}});
+    // openexr: the same picture as gl (+X at u = 0.25), edge-sampled: u = (x - 0.5)/(w - 1).
     {
         const double w = 2 * n, h = n;
         auto ex = [&](double u) { return (u * (w - 1) + 0.5) / n; };
@@ -116,34 +127,40 @@ TEST(Layouts, KnownDirectionsLandOnKnownPixels) {
                      {{0, 1, 0}, {ex(0.5), ey(0.0)}},
                      {{0, -1, 0}, {ex(0.5), ey(1.0)}}});
     }
-    // zup: u = atan2(y', x')/2pi with x' = X, y' = -Z, z' = Y.
-    expectKnown(LayoutSpec::withSize(LayoutKind::LatLong, n, Convention::ZUp),
+    // envmap0-zup: u = atan2(y', x')/2pi with x' = X, y' = -Z, z' = Y.
+    expectKnown(LayoutSpec::withSize(LayoutKind::LatLong, n, Convention::LegacyZUp),
                 {{{1, 0, 0}, {0.0, 0.5}},
                  {{0, 0, -1}, {0.5, 0.5}},
                  {{-1, 0, 0}, {1.0, 0.5}},
                  {{0, 0, 1}, {1.5, 0.5}},
                  {{1, 1, 0}, {0.0, 0.25}}});
     // Cube crosses: face centres at their cells; GL face table puts +Y up on the side faces.
+    // The gl preset mirrors x (OpenGL's left-handed cube frame): the cell OpenGL calls +X
+    // holds -X, what lies to the right of +Z seen from inside.
     expectKnown(LayoutSpec::withSize(LayoutKind::Cube, n, Convention::GL, CubeArrangement::HCross),
-                {{{1, 0, 0}, {2.5, 1.5}},
-                 {{-1, 0, 0}, {0.5, 1.5}},
+                {{{1, 0, 0}, {0.5, 1.5}},
+                 {{-1, 0, 0}, {2.5, 1.5}},
                  {{0, 1, 0}, {1.5, 0.5}},
                  {{0, -1, 0}, {1.5, 2.5}},
                  {{0, 0, 1}, {1.5, 1.5}},
                  {{0, 0, -1}, {3.5, 1.5}},
-                 {{1, 0.5, 0}, {2.5, 1.25}},  // +X face, +Y half up: t = 0.25
-                 {{0.5, 0, 1}, {1.75, 1.5}},  // +Z face: +X to the right
+                 {{1, 0.5, 0}, {0.5, 1.25}},  // "-X" cell, +Y half up: t = 0.25
+                 {{0.5, 0, 1}, {1.25, 1.5}},  // +Z face: +X to the left
                  {{0, 1, 0.5}, {1.5, 0.75}},  // +Y face: +Z towards the +Z face below
-                 {{1, 1, 1}, {2.0, 1.0}}});   // a corner: ties go to the x face
+                 {{1, 1, 1}, {1.0, 1.0}}});   // a corner: ties go to the x face
     expectKnown(LayoutSpec::withSize(LayoutKind::Cube, n, Convention::GL, CubeArrangement::VCross),
                 {{{0, 0, -1}, {1.5, 3.5}},
-                 {{0.5, 0, -1}, {1.75, 3.5}},
+                 {{0.5, 0, -1}, {1.25, 3.5}},
                  {{0, 0.5, -1}, {1.5, 3.75}},
                  {{0, 1, 0}, {1.5, 0.5}},
                  {{0, -1, 0}, {1.5, 2.5}}});
+    // HDR Shop's cross: the OpenGL table without the mirror.
+    expectKnown(
+        LayoutSpec::withSize(LayoutKind::Cube, n, Convention::HDRShop, CubeArrangement::VCross),
+        {{{1, 0, 0}, {2.5, 1.5}}, {{0.5, 0, -1}, {1.75, 3.5}}, {{0.5, 0, 1}, {1.75, 1.5}}});
     expectKnown(LayoutSpec::withSize(LayoutKind::Cube, n, Convention::GL, CubeArrangement::Grid3x2),
-                {{{1, 0, 0}, {0.5, 0.5}},
-                 {{-1, 0, 0}, {1.5, 0.5}},
+                {{{-1, 0, 0}, {0.5, 0.5}},
+                 {{1, 0, 0}, {1.5, 0.5}},
                  {{0, 1, 0}, {2.5, 0.5}},
                  {{0, -1, 0}, {0.5, 1.5}},
                  {{0, 0, 1}, {1.5, 1.5}},
@@ -363,8 +380,8 @@ TEST(Layouts, OrientationRotatesAndFlips) {
     s.orientation = {};
     s.orientation.flip = true;
     auto F = makeLayout(s);
-    ASSERT_TRUE(F->direction({48, 16}, &d));  // u = 0.75 is +X unflipped
-    EXPECT_LT(angleBetween(d, {-1, 0, 0}), 1e-12);
+    ASSERT_TRUE(F->direction({48, 16}, &d));  // u = 0.75 is -X unflipped
+    EXPECT_LT(angleBetween(d, {1, 0, 0}), 1e-12);
     s.orientation = {0, 90, 0, false};  // pitch: +Z tips to -Y (right-handed about +X)
     auto P = makeLayout(s);
     ASSERT_TRUE(P->direction({32, 16}, &d));

@@ -23,7 +23,7 @@ std::vector<LayoutSpec> comparableSpecs() {
         LayoutSpec::withSize(LayoutKind::LatLong, 128, Convention::OpenEXR),
         LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::GL, CubeArrangement::HCross),
         LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::GL, CubeArrangement::VCross),
-        LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::GL, CubeArrangement::OpenEXR),
+        LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::OpenEXR, CubeArrangement::OpenEXR),
         LayoutSpec::withSize(LayoutKind::Angular, 256),
         LayoutSpec::withSize(LayoutKind::MirrorBall, 256),
         LayoutSpec::withSize(LayoutKind::Paraboloid, 128),
@@ -196,7 +196,9 @@ TEST(Resample, NoSeamsAtFaceEdgesPolesOrTheLatLongSeam) {
     Image latImg = rasterize(env, *lat, 4);
     for (auto arr : {CubeArrangement::HCross, CubeArrangement::VCross, CubeArrangement::HStrip,
                      CubeArrangement::VStrip, CubeArrangement::Grid3x2, CubeArrangement::OpenEXR}) {
-        auto cube = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::GL, arr));
+        auto cube = makeLayout(LayoutSpec::withSize(
+            LayoutKind::Cube, 64,
+            arr == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL, arr));
         Image c = resample(latImg, *lat, *cube).image;
         Image ref = rasterize(env, *cube, 4);
         double seam = 0, inner = 0;

@@ -25,10 +25,17 @@ std::vector<LayoutSpec> everyLayoutSpec(int n) {
             for (auto a :
                  {CubeArrangement::HCross, CubeArrangement::VCross, CubeArrangement::HStrip,
                   CubeArrangement::VStrip, CubeArrangement::Grid3x2, CubeArrangement::OpenEXR})
-                v.push_back(LayoutSpec::withSize(k, n, Convention::GL, a));
+                v.push_back(LayoutSpec::withSize(
+                    k, n, a == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL,
+                    a));
+            v.push_back(LayoutSpec::withSize(k, n, Convention::HDRShop, CubeArrangement::VCross));
         } else if (k == LayoutKind::LatLong) {
-            for (auto c : {Convention::GL, Convention::OpenEXR, Convention::ZUp})
+            for (auto c : {Convention::GL, Convention::OpenEXR, Convention::Blender,
+                           Convention::LegacyGL, Convention::LegacyZUp})
                 v.push_back(LayoutSpec::withSize(k, n, c));
+        } else if (k == LayoutKind::MirrorBall) {
+            v.push_back(LayoutSpec::withSize(k, n));
+            v.push_back(LayoutSpec::withSize(k, n, Convention::FFmpeg));
         } else {
             v.push_back(LayoutSpec::withSize(k, n));
         }

@@ -28,7 +28,9 @@ struct ConvertOptions {
     LayoutKind to = LayoutKind::Cube;
     int size = 0;  // face / disc / square / paraboloid half side; lat-long height.
                    // 0 keeps the source's angular resolution
-    Convention toConvention = Convention::GL;
+    // Unset: gl, or openexr for the exr arrangement. A preset that conflicts with the
+    // arrangement (gl with exr) is an Error(Usage).
+    std::optional<Convention> toConvention;
     std::optional<CubeArrangement> toArrangement;  // default: hcross (exr for openexr)
     Orientation rotate;   // applied to the environment (yaw, pitch, roll, flip)
     double exposure = 0;  // stops

@@ -14,7 +14,7 @@ namespace envmap {
 
 struct ConvertArgs {
     std::string input, output, from, fromConvention, fromArrangement,
-        convention = "gl", arrangement, filter = "area", rotate, format = "auto", compression,
+        convention, arrangement, filter = "area", rotate, format = "auto", compression,
         nan = "keep", colourIn, colourOut, ocioConfig, maxMemory, toneMap;
     int size = 0, width = 0, threads = 0;
     double exposure = 0;
@@ -30,6 +30,16 @@ ConvertOptions toConvertOptions(LayoutKind to, const ConvertArgs& args,
 LayoutHints parseLayoutHints(const std::string& from, const std::string& convention,
                              const std::string& arrangement, const std::string& prefix = "--");
 
+// --convention and --arrangement of an output layout ("" = not given): gl and hcross by
+// default, openexr with the exr arrangement and the exr arrangement with openexr. A
+// conflicting pair surfaces as Error(Usage) when the layout is made.
+struct PresetChoice {
+    Convention convention = Convention::GL;
+    CubeArrangement arrangement = CubeArrangement::HCross;
+};
+PresetChoice parsePreset(const std::string& convention, const std::string& arrangement,
+                         const std::string& prefix = "--");
+
 // "1,2,3" -> numbers, between minCount and maxCount of them; `form` names them in the
 // message ("x,y,z"). Throws Error(Usage).
 std::vector<double> parseNumberList(const std::string& text, size_t minCount, size_t maxCount,
@@ -43,7 +53,6 @@ size_t parseByteSize(const std::string& text, const std::string& option);
 
 // Names accepted by the options, for messages and help.
 std::vector<std::string> layoutNameList();
-const std::vector<std::string>& conventionNames();   // gl openexr zup
 const std::vector<std::string>& arrangementNames();  // hcross ... exr faces
 const std::vector<std::string>& filterNames();
 const std::vector<std::string>& pixelTypeNames();  // auto half float uint8 uint16

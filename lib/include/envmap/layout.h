@@ -1,9 +1,17 @@
 // Environment-map layouts: exact maps between a unit direction and an image position.
 //
-// FRAME. Directions are unit vectors in a right-handed frame with +Y up. The default
-// ("gl") conventions put +Z at the centre of the lat-long, angular and mirror-ball images
-// and agree with the OpenGL cube faces, so converting between default layouts never
-// mirrors the picture.
+// FRAME. Directions are unit vectors in a right-handed frame with +Y up, the frame of a
+// camera (render, to-perspective: it looks along -Z with +X to its right). Every preset
+// ("convention") is physically right in this frame: a picture layout (lat-long, cube
+// faces) reads like a photograph from inside, a camera layout (angular, mirror ball) like
+// a photograph of the probe from outside. The layouts' formulas below give a direction L
+// in the file's own frame; the preset's fixed frame matrix P (conventionFrame) takes it
+// to this frame. The default `gl` preset's picture formulas are OpenGL's, whose cube-map
+// frame is left-handed (RenderMan's), so for lat-long and cube P mirrors x: the OpenGL
+// "+X" face holds this frame's -X, which is what lies to the right of +Z. Lat-long <->
+// cube pixels are therefore the ecosystem's (ffmpeg v360, cmft, py360convert) exactly,
+// and both read like the place. docs/conventions.md has every preset and how each was
+// checked against its tool.
 //
 // PIXELS. A position is a continuous pixel coordinate p = (x, y): x to the right, y down,
 // row 0 at the top of the file. Pixel (i, j) covers [i, i+1) x [j, j+1) and its centre is
@@ -12,20 +20,23 @@
 // their valid region is [0.5, w-0.5] x [0.5, h-0.5]; a border texel's solid angle is the
 // part of its square inside that region (half, or a quarter at corners).
 //
-// LAT-LONG ("polar", equirectangular), gl convention, u = x/w, v = y/h:
+// LAT-LONG ("polar", equirectangular), gl formula, u = x/w, v = y/h:
 //     phi = 2pi (u - 1/2), lat = pi (1/2 - v),
-//     D = (sin phi cos lat, sin lat, cos phi cos lat)
+//     L = (sin phi cos lat, sin lat, cos phi cos lat), D = (-Lx, Ly, Lz) (P mirrors x)
 //
 //     u=0     0.25     0.5     0.75     1
 //     +--------+--------+--------+--------+  v=0   +Y (north pole, whole top row)
-//     |   -Z   |   -X   |   +Z   |   +X   |  v=1/2 equator
+//     |   -Z   |   +X   |   +Z   |   -X   |  v=1/2 equator (D, this frame)
 //     +--------+--------+--------+--------+  v=1   -Y
-//   openexr convention (OpenEXR ImfEnvmap.h LatLongMap, also OpenImageIO): the mirror image,
-//     +X at u = 0.25: lon = pi (1 - 2u), D = (sin lon cos lat, sin lat, cos lon cos lat),
-//     edge-sampled: u = (x - 0.5)/(w - 1), v = (y - 0.5)/(h - 1).
-//   zup convention (the seed's polar formula, Blender-style Z-up pipelines):
-//     u = atan2(y', x')/2pi, v = acos(z')/pi in a Z-up frame (x', y', z') whose +Z' is
-//     envmap's +Y and +Y' is envmap's -Z: D = (x', z', -y').
+//   Blender's equirect (Cycles: u = 1/2 - atan2(y, x)/2pi, v = acos(z)/pi from the top, in
+//     Blender's Z-up frame, taken to this frame as glTF does: (x, y, z) -> (x, z, -y)): the
+//     gl picture turned by yaw 90, D = Ry(90) (-Lx, Ly, Lz); its centre is Blender's +X.
+//   openexr (OpenEXR ImfEnvmap.h LatLongMap, also OpenImageIO): +X at u = 0.25, the same
+//     picture as gl up to half a texel: lon = pi (1 - 2u), D = (sin lon cos lat, sin lat,
+//     cos lon cos lat), edge-sampled: u = (x - 0.5)/(w - 1), v = (y - 0.5)/(h - 1).
+//   envmap0-gl, envmap0-zup: what envmap 0.1 wrote (files without envmap:conventionVersion):
+//     the gl formula with P = I (the mirror image), and the Z-up polar formula
+//     u = atan2(y', x')/2pi, v = acos(z')/pi with D = (x', z', -y') (Blender mirrored).
 //
 // CUBE, OpenGL face table (OpenGL 4.6 spec, table 8.19 "Selection of cube map images"):
 //     major axis ma picks the face, s = (sc/|ma| + 1)/2, t = (tc/|ma| + 1)/2, t = 0 at the
@@ -43,6 +54,8 @@
 //       +X (1,-b,a)  -X (-1,-b,-a)  +Y (a,1,-b)  -Y (a,-1,b)  +Z (-a,-b,1)  -Z (a,-b,-1),
 //       edge-sampled: s = (x - 0.5)/(N - 1).
 //   Six separate face files are read into, and written from, the hstrip arrangement.
+//   Presets: gl and ffmpeg take the face table through P (x mirrored); hdrshop and
+//   envmap0-gl without it (HDR Shop's crosses are mirror images of the inside views).
 //
 // ANGULAR (Debevec light probe), square N x N, (a, b) in [-1, 1]^2 with a = 2x/N - 1 to
 // the right and b = 1 - 2y/N up:  r = acos(Dz) / (pi sqrt(Dx^2 + Dy^2)), (a, b) = (Dx, Dy) r.
@@ -54,7 +67,8 @@
 //
 // MIRROR BALL (OpenGL sphere map), square, same (a, b): view vector V = (0, 0, 1),
 // N = (R + V)/|R + V|, (a, b) = (Nx, Ny). Centre +Z, rim -Z. Equal-area in (a, b):
-// dOmega = 4 da db.
+// dOmega = 4 da db. This is the picture of a mirror sphere taken from far along +Z (P = I);
+// the ffmpeg preset is its mirror image (v360's "ball"), P mirrors x.
 //
 // DUAL PARABOLOID (Heidrich-Seidel), 2N x N, front half on the left, back on the right,
 // per half (a, b) as above: front (Dz >= 0) a = Dx/(1 + Dz), b = Dy/(1 + Dz); back
@@ -68,9 +82,9 @@
 //       every texel exactly 4pi / N^2.
 //     Both wrap by mirroring: (1 + e, v) is the neighbour of (1 - e, -v).
 //
-// ORIENTATION. A layout's formulas give a direction L in the file's own frame; the world
-// direction is D = R F L, where F mirrors x when `flip` is set (the inside/outside view)
-// and R = Ry(yaw) Rx(pitch) Rz(roll) (degrees, right-handed about +Y, +X, +Z).
+// ORIENTATION. The world direction is D = R F P L, where P is the preset's frame, F mirrors
+// x when `flip` is set (the inside/outside view) and R = Ry(yaw) Rx(pitch) Rz(roll)
+// (degrees, right-handed about +Y, +X, +Z).
 //
 // Errors: every library function reports failure by throwing envmap::Error (see error.h).
 #pragma once
@@ -94,16 +108,19 @@ enum class LayoutKind {
     EqualAreaOctahedral
 };
 
-// Named presets where ecosystems disagree (see the table in docs/conventions.md).
-enum class Convention { GL, OpenEXR, ZUp };
+// Presets named after the tools whose files they read and write exactly (the table in
+// docs/conventions.md says how each was checked). GL is the default; the two envmap0
+// presets read files written by envmap 0.1, whose pictures were mirror images.
+enum class Convention { GL, FFmpeg, OpenEXR, Blender, HDRShop, LegacyGL, LegacyZUp };
 
 enum class CubeArrangement { HCross, VCross, HStrip, VStrip, Grid3x2, OpenEXR };
 
 const char* layoutName(LayoutKind kind);  // "latlong", "cube", ..., "octahedral-equal-area"
 std::optional<LayoutKind> parseLayoutName(const std::string& name);
 const std::vector<LayoutKind>& allLayoutKinds();
-const char* conventionName(Convention c);  // "gl", "openexr", "zup"
-std::optional<Convention> parseConvention(const std::string& name);
+const char* conventionName(Convention c);  // "gl", "ffmpeg", "openexr", "blender", ...
+std::optional<Convention> parseConvention(const std::string& name);  // names and aliases
+const std::vector<std::string>& conventionNames();                     // the canonical names
 const char* arrangementName(CubeArrangement a);  // "hcross", ..., "3x2", "exr"
 std::optional<CubeArrangement> parseArrangement(const std::string& name);
 
@@ -129,6 +146,10 @@ struct LayoutSpec {
                ((kind == LayoutKind::LatLong && convention == Convention::OpenEXR) ||
                 (kind == LayoutKind::Cube && arrangement == CubeArrangement::OpenEXR));
     }
+
+    // The preset's fixed frame P (see FRAME above). Throws Error(Usage) when the preset has
+    // no such layout or conflicts with the arrangement (gl with exr, openexr with a cross).
+    Mat3 conventionFrame() const;
 
     // Image size for a layout at a "size" (face / disc / hemisphere / square side; for
     // lat-long the height, width = 2 * size).
@@ -158,9 +179,7 @@ class Layout {
     bool inside(Vec2 p) const { return localInside(p); }
     // position() for texture lookups: may trade exactness for speed (lat-long uses a
     // polynomial atan2 good to 2e-8 rad, i.e. 1e-4 texel at 16K).
-    Vec2 lookupPosition(Vec3 d) const {
-        return localLookupPosition(identityFrame_ ? d : toLocal_ * d);
-    }
+    Vec2 lookupPosition(Vec3 d) const { return localLookupPosition(toLocal(d)); }
 
     // dD/dp at p (inside the valid region), world frame.
     Jacobian jacobian(Vec2 p) const;
@@ -227,8 +246,21 @@ class Layout {
     LayoutSpec spec_;
 
   private:
+    // The frame R F P as a matrix, with the two cases every default conversion takes
+    // (identity for camera layouts, a mirrored x for gl pictures) kept off the multiply.
+    enum class Frame { Identity, MirrorX, General };
+    Vec3 toWorld(Vec3 v) const {
+        return frame_ == Frame::Identity  ? v
+               : frame_ == Frame::MirrorX ? Vec3{-v.x, v.y, v.z}
+                                          : toWorld_ * v;
+    }
+    Vec3 toLocal(Vec3 v) const {
+        return frame_ == Frame::Identity  ? v
+               : frame_ == Frame::MirrorX ? Vec3{-v.x, v.y, v.z}
+                                          : toLocal_ * v;
+    }
     Mat3 toWorld_, toLocal_;
-    bool identityFrame_;
+    Frame frame_ = Frame::Identity;
 };
 
 // Builds the layout for a spec; throws Error when the size does not fit the layout (e.g.

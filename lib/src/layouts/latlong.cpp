@@ -13,9 +13,10 @@ namespace {
 
 // Every lat-long style is D = (sin a cos lat, sin lat, cos a cos lat) with longitude angle
 // a = a0 + a1 u and lat = pi (1/2 - v); styles differ in (a0, a1):
-//   gl      a = 2pi u - pi   (u = 0.75 is +X)
-//   openexr a = pi - 2pi u   (mirror image, OpenEXR LatLongMap: u = 0.25 is +X)
-//   zup     a = 2pi u + pi/2 (the Z-up polar formula u = atan2(y', x')/2pi rotated into Y-up)
+//   gl      a = 2pi u - pi   (u = 0.75 is L = +X; the preset frame then mirrors x)
+//   openexr a = pi - 2pi u   (OpenEXR LatLongMap: u = 0.25 is +X)
+//   envmap0-zup a = 2pi u + pi/2 (the Z-up polar formula u = atan2(y', x')/2pi in Y-up)
+// (the gl formula also serves ffmpeg, blender and envmap0-gl: they differ only in P)
 class LatLong final : public Layout {
   public:
     explicit LatLong(const LayoutSpec& s) : Layout(s) {
@@ -29,17 +30,12 @@ class LatLong final : public Layout {
         off_ = edge_ ? 0.5 : 0.0;
         sx_ = edge_ ? s.width - 1 : s.width;
         sy_ = edge_ ? s.height - 1 : s.height;
-        switch (s.convention) {
-            case Convention::GL:
-                a0_ = -kPi, a1_ = 2 * kPi;
-                break;
-            case Convention::OpenEXR:
-                a0_ = kPi, a1_ = -2 * kPi;
-                break;
-            case Convention::ZUp:
-                a0_ = 0.5 * kPi, a1_ = 2 * kPi;
-                break;
-        }
+        if (s.convention == Convention::OpenEXR)
+            a0_ = kPi, a1_ = -2 * kPi;
+        else if (s.convention == Convention::LegacyZUp)
+            a0_ = 0.5 * kPi, a1_ = 2 * kPi;
+        else
+            a0_ = -kPi, a1_ = 2 * kPi;
     }
 
     double texelSolidAngle(int i, int j) const override {
