@@ -5,7 +5,7 @@
 #   install-deps.sh           what building the library and the CLI needs (the quick start)
 #   install-deps.sh --tests   that, plus what the test suite and benchmarks need: GoogleTest,
 #                             Google Benchmark, and the real peers the tests run (chromium,
-#                             OpenImageIO's and OpenEXR's command-line tools)
+#                             Blender, ffmpeg, OpenImageIO's and OpenEXR's command-line tools)
 #
 # openimageio-tools is in the first group although envmap runs none of its programs:
 # Debian's OpenImageIO CMake config imports their targets (OpenImageIO::iconvert, ...) and
@@ -16,7 +16,7 @@ build=(build-essential cmake ninja-build pkg-config
        libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libopencolorio-dev
        libcli11-dev nlohmann-json3-dev libtinyobjloader-dev fonts-dejavu-core)
 # Installed without their recommended packages: nothing here needs them.
-tests=(libgtest-dev libbenchmark-dev openexr bc)
+tests=(libgtest-dev libbenchmark-dev openexr bc blender ffmpeg)
 # Installed with their recommended packages (fonts, Mesa), as the browser tests were run.
 peers=(chromium)
 

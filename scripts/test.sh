@@ -5,4 +5,6 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/install-deps.sh" --tests
 "$root/scripts/build.sh" -DENVMAP_BUILD_TESTS=ON -DENVMAP_BUILD_BENCH=ON
 cd "${ENVMAP_BUILD_DIR:-$root/build}"
-ctest --output-on-failure -j "$(nproc)"
+# The checks against real tools (tests/e2e/test_peers.cpp) fail instead of skipping when a
+# peer is missing: the line above installed them.
+ENVMAP_REQUIRE_PEERS=1 ctest --output-on-failure -j "$(nproc)"

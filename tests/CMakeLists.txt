@@ -49,3 +49,6 @@ envmap_e2e_test(test_cli)
 envmap_e2e_test(test_hostile)
 envmap_e2e_test(test_batch_cli)
 envmap_e2e_test(test_render_cli)
+envmap_e2e_test(test_peers)
+# The check against OpenImageIO's texture system calls it directly.
+target_link_libraries(test_peers PRIVATE OpenImageIO::OpenImageIO)

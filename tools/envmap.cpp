@@ -67,8 +67,9 @@ void addConvertOptions(CLI::App* c, CliConvertArgs& a, bool cube, bool latlong, 
         ->required();
     c->add_option("--from", a.from,
                   "input layout, overriding detection: " + joinNames(layoutNameList()));
-    c->add_option("--from-convention", a.fromConvention,
-                  "input convention: " + joinNames(conventionNames()) + " (default: detected, else gl)");
+    c->add_option(
+        "--from-convention", a.fromConvention,
+        "input convention: " + joinNames(conventionNames()) + " (default: detected, else gl)");
     c->add_option("--from-arrangement", a.fromArrangement,
                   "input cube arrangement (default: from the aspect ratio)");
     c->add_option("--size", a.size,
@@ -83,7 +84,9 @@ void addConvertOptions(CLI::App* c, CliConvertArgs& a, bool cube, bool latlong, 
     if (octa)
         c->add_flag("--equal-area", a.equalArea,
                     "equal-area octahedral (Clarberg; pbrt-v4's layout)");
-    c->add_option("--convention", a.convention, "output convention (tool preset): " + joinNames(conventionNames()) + " (default gl)");
+    c->add_option(
+        "--convention", a.convention,
+        "output convention (tool preset): " + joinNames(conventionNames()) + " (default gl)");
     c->add_option("--rotate", a.rotate, "rotate the environment: yaw,pitch,roll in degrees");
     c->add_flag("--flip", a.flip, "mirror the environment (inside/outside view)");
     c->add_option("--exposure", a.exposure, "exposure change in stops");
@@ -161,7 +164,8 @@ void addRenderOptions(CLI::App* c, CliRenderArgs& a, bool perspective) {
         ->required();
     c->add_option("--from", a.from,
                   "input layout, overriding detection: " + joinNames(layoutNameList()));
-    c->add_option("--from-convention", a.fromConvention, "input convention: " + joinNames(conventionNames()));
+    c->add_option("--from-convention", a.fromConvention,
+                  "input convention: " + joinNames(conventionNames()));
     c->add_option("--from-arrangement", a.fromArrangement, "input cube arrangement");
     if (perspective) {
         c->add_option("--yaw", a.yaw,
@@ -245,9 +249,8 @@ int runRender(const CliRenderArgs& a, bool perspective) {
 }
 
 struct AnalyzeArgs {
-    std::string subject, convention, arrangement, from, fromConvention,
-                         fromArrangement, match, matchBy = "worst", quantity = "solid-angle",
-                         heatmap, heatmapSphere, report, layouts;
+    std::string subject, convention, arrangement, from, fromConvention, fromArrangement, match,
+        matchBy = "worst", quantity = "solid-angle", heatmap, heatmapSphere, report, layouts;
     int size = 0, width = 0, threads = 0, sphereWidth = 1024;
     long long texels = 6000000;
     bool json = false, force = false;
@@ -640,7 +643,7 @@ int main(int argc, char** argv) {
             const auto flux = generateFile(gen);
             if (!genQuiet)
                 std::printf("%s (flux %.4f %.4f %.4f)\n", gen.output.c_str(), flux[0], flux[1],
-                        flux[2]);
+                            flux[2]);
             return 0;
         }
     } catch (const Error& e) {

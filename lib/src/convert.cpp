@@ -208,15 +208,13 @@ ConvertReport convertFile(const ConvertOptions& o) {
 
     LayoutSpec ts;
     ts.kind = o.to;
-    ts.arrangement = o.toArrangement.value_or(o.toConvention == Convention::OpenEXR
-                                                  ? CubeArrangement::OpenEXR
-                                                  : CubeArrangement::HCross);
+    ts.arrangement = o.toArrangement.value_or(
+        o.toConvention == Convention::OpenEXR ? CubeArrangement::OpenEXR : CubeArrangement::HCross);
     if (o.to == LayoutKind::Cube && isFacePattern(o.output))
         ts.arrangement = CubeArrangement::HStrip;
     ts.convention = o.toConvention.value_or(
-        o.to == LayoutKind::Cube && ts.arrangement == CubeArrangement::OpenEXR
-            ? Convention::OpenEXR
-            : Convention::GL);
+        o.to == LayoutKind::Cube && ts.arrangement == CubeArrangement::OpenEXR ? Convention::OpenEXR
+                                                                               : Convention::GL);
     const int size = o.size > 0 ? o.size : matchingSize(*from, o.to);
     {
         LayoutSpec sized = LayoutSpec::withSize(ts.kind, size, ts.convention, ts.arrangement);

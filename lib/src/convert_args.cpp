@@ -106,8 +106,8 @@ PresetChoice parsePreset(const std::string& conv, const std::string& arr, const 
         c.arrangement = parseOrThrow<CubeArrangement>(p + "arrangement", arr, parseArrangement,
                                                       arrangementNames());
     if (!conv.empty())
-        c.convention = parseOrThrow<Convention>(p + "convention", conv, parseConvention,
-                                                conventionNames());
+        c.convention =
+            parseOrThrow<Convention>(p + "convention", conv, parseConvention, conventionNames());
     if (arr.empty() && c.convention == Convention::OpenEXR)
         c.arrangement = CubeArrangement::OpenEXR;
     if (conv.empty() && c.arrangement == CubeArrangement::OpenEXR)
@@ -144,8 +144,8 @@ ConvertOptions toConvertOptions(LayoutKind to, const ConvertArgs& a, const std::
         o.size = a.width / 2;
     }
     if (!a.convention.empty())
-        o.toConvention = parseOrThrow<Convention>(p + "convention", a.convention,
-                                                  parseConvention, conventionNames());
+        o.toConvention = parseOrThrow<Convention>(p + "convention", a.convention, parseConvention,
+                                                  conventionNames());
     if (!a.arrangement.empty() && a.arrangement != "faces")
         o.toArrangement = parseOrThrow<CubeArrangement>(p + "arrangement", a.arrangement,
                                                         parseArrangement, arrangementNames());

@@ -139,8 +139,8 @@ Detection detectLayout(const Image& img, const std::string& path, const LayoutHi
         }
     }
     s.kind = *kind;
-    s.convention = conv.value_or(arr == CubeArrangement::OpenEXR ? Convention::OpenEXR
-                                                                 : Convention::GL);
+    s.convention =
+        conv.value_or(arr == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL);
     s.arrangement = arr.value_or(CubeArrangement::HCross);
     fitLayout(s, arr.has_value(), path);
     det.reason = reason;

@@ -255,9 +255,7 @@ Layout::Layout(const LayoutSpec& spec) : spec_(spec) {
     bool isMirrorX = true;
     for (int i = 0; i < 3; ++i)
         for (int k = 0; k < 3; ++k) isMirrorX = isMirrorX && toWorld_.m[i][k] == mirrorX.m[i][k];
-    frame_ = toWorld_.isIdentity() ? Frame::Identity
-             : isMirrorX           ? Frame::MirrorX
-                                   : Frame::General;
+    frame_ = toWorld_.isIdentity() ? Frame::Identity : isMirrorX ? Frame::MirrorX : Frame::General;
 }
 
 bool Layout::direction(Vec2 p, Vec3* d) const {
@@ -267,7 +265,9 @@ bool Layout::direction(Vec2 p, Vec3* d) const {
     return true;
 }
 
-Vec2 Layout::position(Vec3 d) const { return localPosition(toLocal(d)); }
+Vec2 Layout::position(Vec3 d) const {
+    return localPosition(toLocal(d));
+}
 
 Jacobian Layout::jacobian(Vec2 p) const {
     Jacobian j = localJacobian(p);
@@ -291,7 +291,9 @@ Jacobian Layout::jacobianAt(Vec3 d) const {
     return {toWorld(j.dx), toWorld(j.dy)};
 }
 
-Vec3 Layout::extendedDirection(Vec2 p, int c) const { return toWorld(localExtended(p, c)); }
+Vec3 Layout::extendedDirection(Vec2 p, int c) const {
+    return toWorld(localExtended(p, c));
+}
 
 Jacobian Layout::localJacobian(Vec2 p) const {
     const double h = 1e-4;

@@ -26,8 +26,7 @@ std::vector<LayoutSpec> everyLayoutSpec(int n) {
                  {CubeArrangement::HCross, CubeArrangement::VCross, CubeArrangement::HStrip,
                   CubeArrangement::VStrip, CubeArrangement::Grid3x2, CubeArrangement::OpenEXR})
                 v.push_back(LayoutSpec::withSize(
-                    k, n, a == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL,
-                    a));
+                    k, n, a == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL, a));
             v.push_back(LayoutSpec::withSize(k, n, Convention::HDRShop, CubeArrangement::VCross));
         } else if (k == LayoutKind::LatLong) {
             for (auto c : {Convention::GL, Convention::OpenEXR, Convention::Blender,

@@ -13,9 +13,9 @@
 namespace envmap {
 
 struct ConvertArgs {
-    std::string input, output, from, fromConvention, fromArrangement,
-        convention, arrangement, filter = "area", rotate, format = "auto", compression,
-        nan = "keep", colourIn, colourOut, ocioConfig, maxMemory, toneMap;
+    std::string input, output, from, fromConvention, fromArrangement, convention, arrangement,
+        filter = "area", rotate, format = "auto", compression, nan = "keep", colourIn, colourOut,
+        ocioConfig, maxMemory, toneMap;
     int size = 0, width = 0, threads = 0;
     double exposure = 0;
     bool flip = false, force = false, equalArea = false;

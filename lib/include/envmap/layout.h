@@ -120,8 +120,8 @@ std::optional<LayoutKind> parseLayoutName(const std::string& name);
 const std::vector<LayoutKind>& allLayoutKinds();
 const char* conventionName(Convention c);  // "gl", "ffmpeg", "openexr", "blender", ...
 std::optional<Convention> parseConvention(const std::string& name);  // names and aliases
-const std::vector<std::string>& conventionNames();                     // the canonical names
-const char* arrangementName(CubeArrangement a);  // "hcross", ..., "3x2", "exr"
+const std::vector<std::string>& conventionNames();                   // the canonical names
+const char* arrangementName(CubeArrangement a);                      // "hcross", ..., "3x2", "exr"
 std::optional<CubeArrangement> parseArrangement(const std::string& name);
 
 struct Orientation {
