@@ -236,6 +236,17 @@ TEST(Cli, BadInputGivesOneLineErrorsAndLeavesNothing) {
     expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --filter sinc"), w,
                        "unknown filter", n0);
     expectCleanFailure(run("to-cube"), w, "missing arguments", n0);
+    // A preset with an arrangement it does not have is refused, not ignored.
+    CliRun conflict = run("to-cube " + good + " " + w / "o.exr --convention gl --arrangement exr");
+    expectCleanFailure(conflict, w, "gl with the exr arrangement", n0);
+    EXPECT_EQ(conflict.code, 2);
+    EXPECT_NE(conflict.err.find("gl convention has no exr cube arrangement"), std::string::npos)
+        << conflict.err;
+    expectCleanFailure(
+        run("to-cube " + good + " " + w / "o.exr --convention openexr --arrangement hcross"), w,
+        "openexr with a cross", n0);
+    expectCleanFailure(run("to-latlong " + good + " " + w / "o.exr --convention hdrshop"), w,
+                       "a preset without lat-long", n0);
     // read-only folder
     fs::create_directories(w / "ro");
     fs::permissions(w / "ro", fs::perms::owner_read | fs::perms::owner_exec);
@@ -373,4 +384,12 @@ TEST(Cli, CompareFindsTheOpenExrPairsAlike) {
         EXPECT_LT(rel, 0.25) << p;
         EXPECT_NEAR(flux, 1.0, 2e-3) << p;
     }
+}
+
+TEST(Cli, GenerateIsQuietWithQ) {
+    WorkDir w;
+    CliRun r = run("generate " + w / "g.exr --layout latlong --size 16 -q");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_TRUE(fs::exists(w / "g.exr"));
 }

@@ -105,3 +105,27 @@ TEST(Detect, TagLayoutWritesOpenEXRAttributeOnlyWhereItsConventionsHold) {
     tagLayout(a, LayoutSpec::withSize(LayoutKind::LatLong, 4, Convention::OpenEXR));
     EXPECT_EQ(a.metadata["textureformat"], "LatLong Environment");
 }
+
+TEST(Detect, FilesFromEnvmap01AreReadTheWayTheyWereWritten) {
+    // envmap 0.1 wrote envmap:convention without envmap:conventionVersion; its gl pictures
+    // are the mirror images of today's, so they read as envmap0-gl.
+    Image old = filled(64, 32);
+    old.metadata["envmap:layout"] = "latlong";
+    old.metadata["envmap:convention"] = "gl";
+    EXPECT_EQ(detectLayout(old, "old.exr").spec.convention, Convention::LegacyGL);
+    old.metadata["envmap:convention"] = "zup";
+    EXPECT_EQ(detectLayout(old, "old.exr").spec.convention, Convention::LegacyZUp);
+    Image now = filled(64, 32);
+    tagLayout(now, LayoutSpec::withSize(LayoutKind::LatLong, 32));
+    EXPECT_EQ(now.metadata["envmap:conventionVersion"], "2");
+    EXPECT_EQ(detectLayout(now, "new.exr").spec.convention, Convention::GL);
+    // The same texel of both points to mirror-image directions.
+    old.metadata["envmap:convention"] = "gl";
+    auto b = makeLayout(detectLayout(old, "old.exr").spec);
+    Vec3 da, db;
+    ASSERT_TRUE(b->direction({40.5, 10.5}, &db));
+    ASSERT_TRUE(makeLayout(detectLayout(now, "new.exr").spec)->direction({40.5, 10.5}, &da));
+    EXPECT_NEAR(da.x, -db.x, 1e-12);
+    EXPECT_NEAR(da.y, db.y, 1e-12);
+    EXPECT_NEAR(da.z, db.z, 1e-12);
+}
