@@ -60,6 +60,10 @@ work=$(mktemp -d /var/tmp/envmap-fresh.XXXXXX)
 cache="${ENVMAP_FRESH_CACHE:-/var/cache/envmap-fresh}"
 base_tar="$cache/bookworm-minbase-$(printf '%s' "$mirror" | md5sum | cut -c1-8).tar"
 
+package_totals() {  # "count MiB" of the packages installed in the chroot $1
+    chroot "$1" dpkg-query -W -f='${Installed-Size}\n' |
+        awk '{ n++; s += $1 } END { printf "%d %d", n, s / 1024 }'
+}
 mounts_under() {  # mount points at or below $1, deepest first
     awk -v p="$1" '$2 == p || index($2, p "/") == 1 { print $2 }' /proc/self/mounts | sort -r
 }
@@ -127,6 +131,7 @@ for i in "${!commands[@]}"; do
     cp /etc/resolv.conf "$dir/etc/resolv.conf" 2>/dev/null || true
     git clone -q "$root" "$dir/root/envmap"
     mount -t proc proc "$dir/proc"
+    read -r n_base mib_base < <(package_totals "$dir")
     log="$work/command-$i.log"
     echo "fresh-machine-check: [$((i + 1))/2] $cmd"
     t=$SECONDS
@@ -137,9 +142,14 @@ for i in "${!commands[@]}"; do
     rc=0
     wait $! || rc=$?
     elapsed=$((SECONDS - t))
-    size=$(du -sm --one-file-system "$dir" | cut -f1)
+    # What the command cost the machine: packages (apt keeps the .debs it fetched), the
+    # space they take once installed (dpkg's Installed-Size), and the build folder.
+    read -r n_after mib_after < <(package_totals "$dir")
+    fetched=$(du -sm "$dir/var/cache/apt/archives" | cut -f1)
+    build_mib=$(du -sm "$dir/root/envmap/build" 2>/dev/null | cut -f1 || echo 0)
+    cost="$((n_after - n_base)) packages, ${fetched} MiB fetched, $((mib_after - mib_base)) MiB installed, build folder ${build_mib} MiB"
     if ((rc == 0)); then
-        echo "fresh-machine-check: [$((i + 1))/2] passed in ${elapsed} s (machine ${size} MiB)"
+        echo "fresh-machine-check: [$((i + 1))/2] passed in ${elapsed} s ($cost)"
     else
         echo "fresh-machine-check: [$((i + 1))/2] FAILED (exit $rc) after ${elapsed} s; its last lines:" >&2
         tail -40 "$log" >&2
