@@ -305,7 +305,9 @@ TEST(Peers, OpenImageIOTextureSystemReadsTheOpenexrLatLongAsEnvmapDoes) {
     const int n = 96;
     auto L = makeLayout(LayoutSpec::withSize(LayoutKind::Angular, n));
     auto oiioImage = [&](bool mirrored) {
-        auto ts = OIIO::TextureSystem::create(false);
+        // The shared system, never destroyed: OpenImageIO 2.4's destroy() deletes the
+        // implementation through its base (AddressSanitizer: new-delete-type-mismatch).
+        OIIO::TextureSystem* ts = OIIO::TextureSystem::create(true);
         OIIO::TextureOpt opt;
         opt.interpmode = OIIO::TextureOpt::InterpClosest;
         opt.mipmode = OIIO::TextureOpt::MipModeNoMIP;
@@ -318,7 +320,6 @@ TEST(Peers, OpenImageIOTextureSystemReadsTheOpenexrLatLongAsEnvmapDoes) {
                 const Imath::V3f R(float(d.x), float(d.y), float(d.z)), zero(0, 0, 0);
                 ts->environment(OIIO::ustring(tx), opt, R, zero, zero, 3, img.at(i, j));
             }
-        OIIO::TextureSystem::destroy(ts);
         return img;
     };
     const Image ours = envmapRun(w, "to-angular " + quote(tx) + " --size 96", "angular.exr");
