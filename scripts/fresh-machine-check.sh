@@ -62,7 +62,7 @@ base_tar="$cache/bookworm-minbase-$(printf '%s' "$mirror" | md5sum | cut -c1-8).
 
 package_totals() {  # "count MiB" of the packages installed in the chroot $1
     chroot "$1" dpkg-query -W -f='${Installed-Size}\n' |
-        awk '{ n++; s += $1 } END { printf "%d %d", n, s / 1024 }'
+        awk '{ n++; s += $1 } END { printf "%d %d\n", n, s / 1024 }'
 }
 mounts_under() {  # mount points at or below $1, deepest first
     awk -v p="$1" '$2 == p || index($2, p "/") == 1 { print $2 }' /proc/self/mounts | sort -r
