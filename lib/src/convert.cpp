@@ -213,8 +213,7 @@ ConvertReport convertFile(const ConvertOptions& o) {
     if (o.to == LayoutKind::Cube && isFacePattern(o.output))
         ts.arrangement = CubeArrangement::HStrip;
     ts.convention = o.toConvention.value_or(
-        o.to == LayoutKind::Cube && ts.arrangement == CubeArrangement::OpenEXR ? Convention::OpenEXR
-                                                                               : Convention::GL);
+        o.to == LayoutKind::Cube ? defaultConvention(ts.arrangement) : Convention::GL);
     const int size = o.size > 0 ? o.size : matchingSize(*from, o.to);
     {
         LayoutSpec sized = LayoutSpec::withSize(ts.kind, size, ts.convention, ts.arrangement);

@@ -110,8 +110,7 @@ PresetChoice parsePreset(const std::string& conv, const std::string& arr, const 
             parseOrThrow<Convention>(p + "convention", conv, parseConvention, conventionNames());
     if (arr.empty() && c.convention == Convention::OpenEXR)
         c.arrangement = CubeArrangement::OpenEXR;
-    if (conv.empty() && c.arrangement == CubeArrangement::OpenEXR)
-        c.convention = Convention::OpenEXR;
+    if (conv.empty()) c.convention = defaultConvention(c.arrangement);
     return c;
 }
 

@@ -139,8 +139,7 @@ Detection detectLayout(const Image& img, const std::string& path, const LayoutHi
         }
     }
     s.kind = *kind;
-    s.convention =
-        conv.value_or(arr == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL);
+    s.convention = conv.value_or(defaultConvention(arr.value_or(CubeArrangement::HCross)));
     s.arrangement = arr.value_or(CubeArrangement::HCross);
     fitLayout(s, arr.has_value(), path);
     det.reason = reason;
@@ -153,8 +152,7 @@ void checkLayoutShape(int w, int h, const std::string& path, const LayoutHints& 
         LayoutSpec s;
         s.kind = *hints.kind, s.width = w, s.height = h;
         s.arrangement = hints.arrangement.value_or(CubeArrangement::HCross);
-        s.convention = hints.convention.value_or(
-            s.arrangement == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL);
+        s.convention = hints.convention.value_or(defaultConvention(s.arrangement));
         fitLayout(s, hints.arrangement.has_value(), path);
         return;
     }

@@ -114,16 +114,19 @@ std::optional<CubeArrangement> parseArrangement(const std::string& name) {
     return std::nullopt;
 }
 
+namespace {
+Mat3 mirrorXMatrix() {
+    Mat3 m;
+    m.m[0][0] = -1;
+    return m;
+}
+}  // namespace
+
 Mat3 Orientation::matrix() const {
     const double d2r = kPi / 180.0;
     Mat3 r = Mat3::rotationY(yawDeg * d2r) * Mat3::rotationX(pitchDeg * d2r) *
              Mat3::rotationZ(rollDeg * d2r);
-    if (flip) {
-        Mat3 f;
-        f.m[0][0] = -1;
-        r = r * f;
-    }
-    return r;
+    return flip ? r * mirrorXMatrix() : r;
 }
 
 namespace {
@@ -197,10 +200,12 @@ std::string LayoutSpec::describe() const {
     return os.str();
 }
 
+Convention defaultConvention(CubeArrangement a) {
+    return a == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL;
+}
+
 Mat3 LayoutSpec::conventionFrame() const {
-    Mat3 mirrorX;
-    mirrorX.m[0][0] = -1;
-    const Mat3 identity;
+    const Mat3 mirrorX = mirrorXMatrix(), identity;
     const bool exrCube = kind == LayoutKind::Cube && arrangement == CubeArrangement::OpenEXR;
     auto none = [&](const std::string& what) -> Error {
         return Error(ErrorKind::Usage, std::string("the ") + conventionName(convention) +
@@ -250,8 +255,7 @@ Layout::Layout(const LayoutSpec& spec) : spec_(spec) {
                                           std::to_string(spec.height) + " is empty");
     toWorld_ = spec.orientation.matrix() * spec.conventionFrame();
     toLocal_ = toWorld_.transposed();
-    Mat3 mirrorX;
-    mirrorX.m[0][0] = -1;
+    const Mat3 mirrorX = mirrorXMatrix();
     bool isMirrorX = true;
     for (int i = 0; i < 3; ++i)
         for (int k = 0; k < 3; ++k) isMirrorX = isMirrorX && toWorld_.m[i][k] == mirrorX.m[i][k];

@@ -255,42 +255,33 @@ TEST(Peers, FfmpegV360FacesBallAndFlatViewMatchThePresets) {
         EXPECT_EQ(shell(cmd), 0) << cmd;
         return readImage(w / out);
     };
-    const std::string in = " " + quote(coord);
-    // Faces: rludfb = +X -X +Y -Y +Z -Z in OpenGL's names, no rotation.
-    expectAgreement(
-        "ffmpeg c6x1 vs to-cube --arrangement hstrip",
-        agreement(ffmpeg("c6x1:w=384:h=64", "ff_c6x1.exr"),
-                  envmapRun(w, "to-cube" + in + " --arrangement hstrip --size 64", "c6x1.exr")),
-        agreement(
-            ffmpeg("c6x1:w=384:h=64", "ff_c6x1.exr"),
-            envmapRun(w, "to-cube" + in + " --arrangement hstrip --size 64 --convention hdrshop",
-                      "c6x1_mirror.exr")));
-    expectAgreement(
-        "ffmpeg c3x2 vs to-cube --arrangement 3x2",
-        agreement(ffmpeg("c3x2:w=192:h=128", "ff_c3x2.exr"),
-                  envmapRun(w, "to-cube" + in + " --arrangement 3x2 --size 64", "c3x2.exr")),
-        agreement(
-            ffmpeg("c3x2:w=192:h=128", "ff_c3x2.exr"),
-            envmapRun(w, "to-cube" + in + " --arrangement 3x2 --size 64 --flip", "c3x2_flip.exr")));
-    // ffmpeg's ball is the mirror image of a real one: the ffmpeg preset, not the default.
+    struct Case {
+        const char *what, *v360, *envmap, *wrong;  // wrong: what turns envmap's output wrong
+        bool ball;
+    };
+    const Case cases[] = {
+        // Faces: rludfb = +X -X +Y -Y +Z -Z in OpenGL's names, no rotation.
+        {"ffmpeg c6x1 vs to-cube --arrangement hstrip", "c6x1:w=384:h=64",
+         "to-cube --arrangement hstrip --size 64", " --convention hdrshop", false},
+        {"ffmpeg c3x2 vs to-cube --arrangement 3x2", "c3x2:w=192:h=128",
+         "to-cube --arrangement 3x2 --size 64", " --flip", false},
+        // ffmpeg's ball is the mirror image of a real one: the ffmpeg preset, not the default.
+        {"ffmpeg ball vs to-mirrorball --convention ffmpeg", "ball:w=128:h=128",
+         "to-mirrorball --size 128", "", true},
+        // flat looks at the panorama's centre (+Z: yaw 180) and reads like it.
+        {"ffmpeg flat vs to-perspective --yaw 180", "flat:h_fov=90:v_fov=90:w=128:h=128",
+         "to-perspective --yaw 180 --fov 90 --size 128", " --flip", false},
+    };
     auto in90 = [](int i, int j) { return insideBall(i, j, 128, 0.9); };
-    expectAgreement(
-        "ffmpeg ball vs to-mirrorball --convention ffmpeg",
-        agreement(
-            ffmpeg("ball:w=128:h=128", "ff_ball.exr"),
-            envmapRun(w, "to-mirrorball" + in + " --size 128 --convention ffmpeg", "ball_ff.exr"),
-            in90),
-        agreement(ffmpeg("ball:w=128:h=128", "ff_ball.exr"),
-                  envmapRun(w, "to-mirrorball" + in + " --size 128", "ball_gl.exr"), in90));
-    // flat looks at the panorama's centre (+Z: yaw 180) and reads like it.
-    expectAgreement(
-        "ffmpeg flat vs to-perspective --yaw 180",
-        agreement(
-            ffmpeg("flat:h_fov=90:v_fov=90:w=128:h=128", "ff_flat.exr"),
-            envmapRun(w, "to-perspective" + in + " --yaw 180 --fov 90 --size 128", "flat.exr")),
-        agreement(ffmpeg("flat:h_fov=90:v_fov=90:w=128:h=128", "ff_flat.exr"),
-                  envmapRun(w, "to-perspective" + in + " --yaw 180 --fov 90 --size 128 --flip",
-                            "flat_flip.exr")));
+    for (const Case& c : cases) {
+        const Image theirs = ffmpeg(c.v360, "ff.exr");
+        const std::string cmd = std::string(c.envmap) + " " + quote(coord);
+        const std::string right = c.ball ? cmd + " --convention ffmpeg" : cmd;
+        const std::string wrong = c.ball ? cmd : cmd + c.wrong;
+        const auto use = c.ball ? std::function<bool(int, int)>(in90) : nullptr;
+        expectAgreement(c.what, agreement(theirs, envmapRun(w, right, "right.exr"), use),
+                        agreement(theirs, envmapRun(w, wrong, "wrong.exr"), use));
+    }
 }
 
 TEST(Peers, OpenImageIOTextureSystemReadsTheOpenexrLatLongAsEnvmapDoes) {

@@ -123,6 +123,8 @@ std::optional<Convention> parseConvention(const std::string& name);  // names an
 const std::vector<std::string>& conventionNames();                   // the canonical names
 const char* arrangementName(CubeArrangement a);                      // "hcross", ..., "3x2", "exr"
 std::optional<CubeArrangement> parseArrangement(const std::string& name);
+// The preset when none is given: openexr for OpenEXR's own cube arrangement, else gl.
+Convention defaultConvention(CubeArrangement a);
 
 struct Orientation {
     double yawDeg = 0, pitchDeg = 0, rollDeg = 0;
