@@ -98,6 +98,8 @@ cleanup() {
     exit "$status"
 }
 trap cleanup EXIT
+# set -e stops on any failing step; say which, so the check never fails without a word.
+trap 'echo "fresh-machine-check: stopped at line $LINENO: $BASH_COMMAND" >&2' ERR
 trap 'exit 130' INT TERM
 
 started=$SECONDS
