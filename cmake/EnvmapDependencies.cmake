@@ -27,3 +27,5 @@ pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
+# libpng directly, only to vet PNG files with handlers of our own (image_io.cpp).
+find_package(PNG REQUIRED)

@@ -6,5 +6,5 @@ target_include_directories(envmap_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(envmap_lib
   PUBLIC Threads::Threads
-  PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::OCIO nlohmann_json::nlohmann_json
+  PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::OCIO PNG::PNG nlohmann_json::nlohmann_json
           tinyobjloader::tinyobjloader)

@@ -14,7 +14,7 @@
 set -euo pipefail
 build=(build-essential cmake ninja-build pkg-config
        libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libopencolorio-dev
-       libcli11-dev nlohmann-json3-dev libtinyobjloader-dev fonts-dejavu-core)
+       libcli11-dev nlohmann-json3-dev libtinyobjloader-dev libpng-dev fonts-dejavu-core)
 # Installed without their recommended packages: nothing here needs them.
 tests=(libgtest-dev libbenchmark-dev openexr bc blender ffmpeg)
 # Installed with their recommended packages (fonts, Mesa), as the browser tests were run.

@@ -3,7 +3,7 @@
 #include <envmap/error.h>
 #include <envmap/image_io.h>
 #include <envmap/parallel.h>
-#include <fcntl.h>
+#include <png.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -92,33 +92,6 @@ std::string oneLine(std::string s) {
     while (!s.empty() && s.back() == ' ') s.pop_back();
     return s.empty() ? std::string("unknown error") : s;
 }
-
-// Some codecs behind OpenImageIO (libpng's default error handler) print their own messages
-// on stderr before reporting failure; envmap's contract is one line per error, with the
-// file name, so library chatter is silenced while a file is decoded. Decoding happens on
-// the calling thread before any worker starts, and the descriptor is restored after.
-class QuietStderr {
-  public:
-    QuietStderr() {
-        std::fflush(stderr);
-        saved_ = ::dup(2);
-        const int devnull = ::open("/dev/null", O_WRONLY);
-        if (saved_ >= 0 && devnull >= 0) ::dup2(devnull, 2);
-        if (devnull >= 0) ::close(devnull);
-    }
-    ~QuietStderr() {
-        std::fflush(stderr);
-        if (saved_ >= 0) {
-            ::dup2(saved_, 2);
-            ::close(saved_);
-        }
-    }
-    QuietStderr(const QuietStderr&) = delete;
-    QuietStderr& operator=(const QuietStderr&) = delete;
-
-  private:
-    int saved_ = -1;
-};
 
 // The first problem OpenEXRCore reports while parsing a header (it reports some, such as an
 // attribute whose declared size exceeds the file, without failing the parse).
@@ -222,6 +195,60 @@ void vetPngChunks(const std::string& path) {
     if (!problem.empty()) throw Error(ErrorKind::Input, path + ": corrupt PNG: " + problem);
 }
 
+// OpenImageIO 2.4 reads PNG with libpng's default error handler, which prints "libpng
+// error: ..." on stderr before OpenImageIO reports the failure. Redirecting the process's
+// stderr around a decode is not the library's to do (concurrent decodes in `batch -j`
+// restored it out of order and lost error lines), so a PNG is first decoded here, row by
+// row into one discarded row, by libpng with handlers that keep the message: a file that
+// passes decodes the same way again in OpenImageIO, and one that fails never reaches it.
+struct PngProblem {
+    char message[256] = {};
+};
+extern "C" void pngVetError(png_structp png, png_const_charp msg) {
+    auto* p = static_cast<PngProblem*>(png_get_error_ptr(png));
+    std::snprintf(p->message, sizeof p->message, "%s", msg ? msg : "unknown error");
+    png_longjmp(png, 1);
+}
+extern "C" void pngVetWarning(png_structp, png_const_charp) {}
+
+// Plain C state only between setjmp and the decode: libpng's longjmp skips destructors.
+bool decodePng(std::FILE* f, PngProblem* problem) {
+    png_structp png =
+        png_create_read_struct(PNG_LIBPNG_VER_STRING, problem, pngVetError, pngVetWarning);
+    if (!png) return false;
+    png_infop info = png_create_info_struct(png);
+    png_bytep row = nullptr;
+    if (!info || setjmp(png_jmpbuf(png))) {
+        std::free(row);
+        png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
+        return false;
+    }
+    png_init_io(png, f);
+    png_read_info(png, info);
+    const int passes = png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+    const png_uint_32 height = png_get_image_height(png, info);
+    row = static_cast<png_bytep>(std::malloc(png_get_rowbytes(png, info)));
+    if (!row) png_error(png, "out of memory for one row");
+    for (int pass = 0; pass < passes; ++pass)
+        for (png_uint_32 y = 0; y < height; ++y) png_read_row(png, row, nullptr);
+    png_read_end(png, nullptr);
+    std::free(row);
+    png_destroy_read_struct(&png, &info, nullptr);
+    return true;
+}
+
+void vetPngData(const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return;  // openInput reports it
+    PngProblem problem;
+    const bool ok = decodePng(f, &problem);
+    std::fclose(f);
+    if (!ok)
+        throw Error(ErrorKind::Input,
+                    path + ": corrupt or truncated PNG: " + oneLine(problem.message));
+}
+
 std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error(ErrorKind::Input, path + ": no such file");
@@ -232,7 +259,7 @@ std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
             ErrorKind::Input,
             path + ": not a format envmap reads (OpenEXR, Radiance HDR, PFM, TIFF, PNG, JPEG)");
     if (std::string(format) == "openexr") vetOpenExrHeader(path);
-    if (std::string(format) == "png") vetPngChunks(path);
+    if (std::string(format) == "png") vetPngChunks(path), vetPngData(path);
     auto in = OIIO::ImageInput::create(format);
     OIIO::ImageSpec spec;
     if (!in || !in->open(path, spec)) {
@@ -405,7 +432,6 @@ void discard(const std::string& tmp, int slot) {
 }  // namespace
 
 FileInfo readFileInfo(const std::string& path) {
-    QuietStderr quiet;
     auto in = openInput(path);
     FileInfo fi = infoFromSpec(*in, in->spec());
     int levels = 1;
@@ -415,13 +441,11 @@ FileInfo readFileInfo(const std::string& path) {
 }
 
 std::string readAttribute(const std::string& path, const std::string& name) {
-    QuietStderr quiet;
     auto in = openInput(path);
     return in->spec().get_string_attribute(name);
 }
 
 Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info) {
-    QuietStderr quiet;
     auto in = openInput(path);
     const OIIO::ImageSpec spec = in->spec();
     const size_t budget = opt.maxBytes ? opt.maxBytes : defaultMemoryBudget();

@@ -127,3 +127,35 @@ TEST(BatchCli, FailuresGiveANonZeroStatusAndOneLineEach) {
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("SLURM_ARRAY_TASK_ID"), std::string::npos);
 }
+
+TEST(BatchCli, ParallelJobsNeverLoseAnErrorLine) {
+    // Decoders run concurrently under -j: nothing may redirect the process's stderr around
+    // one of them (envmap 0.1 did, and with -j 4 the bad job's line was lost 9 runs in 10).
+    WorkDir w;
+    fs::create_directories(w.path / "in");
+    fs::create_directories(w.path / "out");
+    for (int k = 0; k < 8; ++k) writeMap(w / ("in/good" + std::to_string(k) + ".exr"), 128);
+    writeMap(w / "in/bad.exr", 128);
+    fs::resize_file(w / "in/bad.exr", fs::file_size(w / "in/bad.exr") / 3);
+    // A PNG whose compressed data is damaged too: libpng's default handler, which
+    // OpenImageIO leaves in place, would print on stderr (see image_io.cpp).
+    ASSERT_EQ(run("to-latlong " + w / "in/good0.exr " + w / "bad.png --size 64").code, 0);
+    {
+        std::fstream f(w / "bad.png", std::ios::in | std::ios::out | std::ios::binary);
+        f.seekp(static_cast<std::streamoff>(fs::file_size(w / "bad.png") / 2));
+        f.write("\xA5\xA5\xA5\xA5\xA5\xA5\xA5\xA5", 8);
+    }
+    std::ofstream(w / "m.json") << R"({"defaults": {"to": "cube", "size": 32},
+        "jobs": [{"input": ")" + w / "in/*.exr" +
+                                       R"(", "output": ")" + w / "out/{stem}.exr" +
+                                       R"("}, {"input": ")" + w / "bad.png" + R"(", "output": ")" +
+                                       w / "out/png.exr" + R"("}]})";
+    for (int attempt = 0; attempt < 10; ++attempt) {
+        CliRun r = run("batch " + w / "m.json -j 4 --force -q");
+        EXPECT_EQ(r.code, 1) << r.err;
+        EXPECT_NE(r.err.find("bad.exr"), std::string::npos) << "run " << attempt << ": " << r.err;
+        EXPECT_NE(r.err.find("bad.png"), std::string::npos) << "run " << attempt << ": " << r.err;
+        EXPECT_EQ(r.err.find("libpng"), std::string::npos) << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;
+    }
+}
