@@ -22,6 +22,19 @@ using namespace envmap;
 
 namespace {
 
+// Exit codes, the CLI's contract (README "Files and failures"): 1 a file could not be read
+// or written, 2 the request itself is wrong; 3 is compare's --fail-above.
+int exitCode(ErrorKind kind) {
+    switch (kind) {
+        case ErrorKind::Usage:
+            return 2;
+        case ErrorKind::Input:
+        case ErrorKind::Output:
+            return 1;
+    }
+    return 1;
+}
+
 // A progress bar on stderr, only on a terminal and only once the work has run a second.
 class Progress {
   public:
@@ -648,7 +661,7 @@ int main(int argc, char** argv) {
         }
     } catch (const Error& e) {
         std::cerr << "envmap: " << e.what() << "\n";
-        return e.exitCode();
+        return exitCode(e.kind());
     } catch (const std::bad_alloc&) {
         std::cerr << "envmap: out of memory (lower --size or raise --max-memory)\n";
         return 1;
