@@ -79,7 +79,7 @@ void addConvertOptions(CLI::App* c, CliConvertArgs& a, bool cube, bool latlong, 
          "output file (the format follows the extension; {face} / {half} patterns allowed)")
         ->required();
     c->add_option("--from", a.from,
-                  "input layout, overriding detection: " + joinNames(layoutNameList()));
+                  "input layout, overriding detection: " + joinNames(layoutNames()));
     c->add_option(
         "--from-convention", a.fromConvention,
         "input convention: " + joinNames(conventionNames()) + " (default: detected, else gl)");
@@ -176,7 +176,7 @@ void addRenderOptions(CLI::App* c, CliRenderArgs& a, bool perspective) {
     c->add_option("OUTPUT", a.output, "image: .png/.jpg (tone-mapped, sRGB) or .exr/.hdr/.tif")
         ->required();
     c->add_option("--from", a.from,
-                  "input layout, overriding detection: " + joinNames(layoutNameList()));
+                  "input layout, overriding detection: " + joinNames(layoutNames()));
     c->add_option("--from-convention", a.fromConvention,
                   "input convention: " + joinNames(conventionNames()));
     c->add_option("--from-arrangement", a.fromArrangement, "input cube arrangement");
@@ -274,7 +274,7 @@ std::vector<LayoutKind> parseLayoutList(const std::string& list) {
     std::stringstream ss(list);
     std::string part;
     while (std::getline(ss, part, ','))
-        v.push_back(parseOption<LayoutKind>("--layouts", part, parseLayoutName, layoutNameList()));
+        v.push_back(parseOption<LayoutKind>("--layouts", part, parseLayoutName, layoutNames()));
     return v;
 }
 
@@ -287,13 +287,12 @@ int runAnalyze(const AnalyzeArgs& a) {
     o.arrangement = preset.arrangement;
     o.hints = parseLayoutHints(a.from, a.fromConvention, a.fromArrangement);
     if (!a.match.empty())
-        o.match = parseOption<LayoutKind>("--match", a.match, parseLayoutName, layoutNameList());
+        o.match = parseOption<LayoutKind>("--match", a.match, parseLayoutName, layoutNames());
     o.matchBy = a.matchBy == "median" ? MatchCriterion::Median : MatchCriterion::Worst;
     if (a.matchBy != "median" && a.matchBy != "worst")
         throw Error(ErrorKind::Usage,
                     "--match-by: unknown value '" + a.matchBy + "' (one of: worst, median)");
-    o.quantity = parseOption<Quantity>("--quantity", a.quantity, parseQuantity,
-                                       {"solid-angle", "anisotropy", "resolution"});
+    o.quantity = parseOption<Quantity>("--quantity", a.quantity, parseQuantity, quantityNames());
     o.heatmap = a.heatmap;
     o.heatmapSphere = a.heatmapSphere;
     if (a.sphereWidth < 2 || a.sphereWidth % 2)
@@ -500,7 +499,7 @@ int main(int argc, char** argv) {
     auto* anc = app.add_subcommand(
         "analyze", "texel solid angle, angular resolution and anisotropy of a layout or a file");
     anc->add_option("SUBJECT", an.subject,
-                    "a layout (" + joinNames(layoutNameList()) + ") or an environment-map file");
+                    "a layout (" + joinNames(layoutNames()) + ") or an environment-map file");
     anc->add_option("--size", an.size, "layout size (lat-long height; face / disc / square side)");
     anc->add_option("--width", an.width, "lat-long width (height = width / 2)");
     anc->add_option("--convention", an.convention, joinNames(conventionNames()) + " (default gl)");
@@ -540,7 +539,7 @@ int main(int argc, char** argv) {
     auto* rtc = app.add_subcommand(
         "roundtrip", "convert a map to another layout and back and report what it cost");
     rtc->add_option("FILE", rt.a, "environment map")->required();
-    rtc->add_option("--via", rt.via, "layout to go through: " + joinNames(layoutNameList()))
+    rtc->add_option("--via", rt.via, "layout to go through: " + joinNames(layoutNames()))
         ->required();
     rtc->add_option("--size", rt.size,
                     "size of the --via layout (default: keep the angular resolution)");
@@ -571,7 +570,7 @@ int main(int argc, char** argv) {
     auto* g =
         app.add_subcommand("generate", "render a procedural HDR sky with a sun into any layout");
     g->add_option("OUTPUT", gen.output, "output file")->required();
-    g->add_option("--layout", genLayout, "layout: " + joinNames(layoutNameList()));
+    g->add_option("--layout", genLayout, "layout: " + joinNames(layoutNames()));
     g->add_option("--size", gen.size, "size (lat-long height; face / disc / square side)");
     g->add_option("--convention", genConv, joinNames(conventionNames()) + " (default gl)");
     g->add_option("--arrangement", genArr, "cube arrangement");
@@ -628,7 +627,7 @@ int main(int argc, char** argv) {
             RoundTripOptions o;
             o.input = rt.a;
             o.hints = parseLayoutHints(rt.fromA, "", "");
-            o.via = parseOption<LayoutKind>("--via", rt.via, parseLayoutName, layoutNameList());
+            o.via = parseOption<LayoutKind>("--via", rt.via, parseLayoutName, layoutNames());
             o.size = rt.size;
             const PresetChoice preset = parsePreset(rt.convention, rt.arrangement);
             o.convention = preset.convention;
@@ -639,7 +638,7 @@ int main(int argc, char** argv) {
         }
         if (*g) {
             gen.layout.kind =
-                parseOption<LayoutKind>("--layout", genLayout, parseLayoutName, layoutNameList());
+                parseOption<LayoutKind>("--layout", genLayout, parseLayoutName, layoutNames());
             const PresetChoice preset = parsePreset(genConv, genArr);
             gen.layout.convention = preset.convention;
             gen.layout.arrangement = preset.arrangement;

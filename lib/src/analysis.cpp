@@ -1,5 +1,6 @@
 #include <envmap/analysis.h>
 #include <envmap/error.h>
+#include <envmap/name_table.h>
 #include <envmap/parallel.h>
 
 #include <algorithm>
@@ -52,22 +53,20 @@ TexelAt at(const Layout& L, double v, int i, int j) {
 
 }  // namespace
 
-const char* quantityName(Quantity q) {
-    switch (q) {
-        case Quantity::SolidAngle:
-            return "solid-angle";
-        case Quantity::Anisotropy:
-            return "anisotropy";
-        case Quantity::Resolution:
-            return "resolution";
-    }
-    return "?";
-}
+namespace {
+constexpr Named<Quantity> kQuantities[] = {{Quantity::SolidAngle, "solid-angle"},
+                                           {Quantity::Anisotropy, "anisotropy"},
+                                           {Quantity::Resolution, "resolution"}};
+}  // namespace
 
+const char* quantityName(Quantity q) {
+    return nameIn(kQuantities, q);
+}
 std::optional<Quantity> parseQuantity(const std::string& name) {
-    for (Quantity q : {Quantity::SolidAngle, Quantity::Anisotropy, Quantity::Resolution})
-        if (name == quantityName(q)) return q;
-    return std::nullopt;
+    return parseIn(kQuantities, name);
+}
+std::vector<std::string> quantityNames() {
+    return namesIn(kQuantities);
 }
 
 const char* quantityUnit(Quantity q) {

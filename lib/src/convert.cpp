@@ -1,6 +1,7 @@
 #include <envmap/colour.h>
 #include <envmap/convert.h>
 #include <envmap/error.h>
+#include <envmap/name_table.h>
 #include <envmap/parallel.h>
 
 #include <chrono>
@@ -12,23 +13,20 @@
 namespace fs = std::filesystem;
 namespace envmap {
 
-const char* nanPolicyName(NanPolicy p) {
-    switch (p) {
-        case NanPolicy::Keep:
-            return "keep";
-        case NanPolicy::Zero:
-            return "zero";
-        case NanPolicy::Neighbors:
-            return "neighbors";
-    }
-    return "?";
-}
+namespace {
+constexpr Named<NanPolicy> kNanPolicies[] = {{NanPolicy::Keep, "keep"},
+                                             {NanPolicy::Zero, "zero"},
+                                             {NanPolicy::Neighbors, "neighbors", {"neighbours"}}};
+}  // namespace
 
+const char* nanPolicyName(NanPolicy p) {
+    return nameIn(kNanPolicies, p);
+}
 std::optional<NanPolicy> parseNanPolicy(const std::string& n) {
-    for (NanPolicy p : {NanPolicy::Keep, NanPolicy::Zero, NanPolicy::Neighbors})
-        if (n == nanPolicyName(p)) return p;
-    if (n == "neighbours") return NanPolicy::Neighbors;
-    return std::nullopt;
+    return parseIn(kNanPolicies, n);
+}
+std::vector<std::string> nanPolicyNames() {
+    return namesIn(kNanPolicies);
 }
 
 namespace {

@@ -49,28 +49,9 @@ Orientation parseRotation(const std::string& s, bool flip, const std::string& op
     return o;
 }
 
-const std::vector<std::string>& arrangementNames() {
-    static const std::vector<std::string> v = {"hcross", "vcross", "hstrip", "vstrip",
-                                               "3x2",    "exr",    "faces"};
-    return v;
-}
-const std::vector<std::string>& filterNames() {
-    static const std::vector<std::string> v = {"area", "gaussian", "bilinear", "nearest"};
-    return v;
-}
-const std::vector<std::string>& pixelTypeNames() {
-    static const std::vector<std::string> v = {"auto", "half", "float", "uint8", "uint16"};
-    return v;
-}
-
-const std::vector<std::string>& toneMapNames() {
-    static const std::vector<std::string> v = {"none", "clamp", "reinhard", "filmic"};
-    return v;
-}
-
-std::vector<std::string> layoutNameList() {
-    std::vector<std::string> v;
-    for (LayoutKind k : allLayoutKinds()) v.push_back(layoutName(k));
+std::vector<std::string> arrangementOptionNames() {
+    std::vector<std::string> v = arrangementNames();
+    v.push_back("faces");
     return v;
 }
 
@@ -104,7 +85,7 @@ PresetChoice parsePreset(const std::string& conv, const std::string& arr, const 
     PresetChoice c;
     if (!arr.empty())
         c.arrangement = parseOrThrow<CubeArrangement>(p + "arrangement", arr, parseArrangement,
-                                                      arrangementNames());
+                                                      arrangementOptionNames());
     if (!conv.empty())
         c.convention =
             parseOrThrow<Convention>(p + "convention", conv, parseConvention, conventionNames());
@@ -118,13 +99,13 @@ LayoutHints parseLayoutHints(const std::string& from, const std::string& conv,
                              const std::string& arr, const std::string& p) {
     LayoutHints h;
     if (!from.empty())
-        h.kind = parseOrThrow<LayoutKind>(p + "from", from, parseLayoutName, layoutNameList());
+        h.kind = parseOrThrow<LayoutKind>(p + "from", from, parseLayoutName, layoutNames());
     if (!conv.empty())
         h.convention = parseOrThrow<Convention>(p + "from-convention", conv, parseConvention,
                                                 conventionNames());
     if (!arr.empty())
         h.arrangement = parseOrThrow<CubeArrangement>(p + "from-arrangement", arr, parseArrangement,
-                                                      arrangementNames());
+                                                      arrangementOptionNames());
     return h;
 }
 
@@ -147,7 +128,7 @@ ConvertOptions toConvertOptions(LayoutKind to, const ConvertArgs& a, const std::
                                                   conventionNames());
     if (!a.arrangement.empty() && a.arrangement != "faces")
         o.toArrangement = parseOrThrow<CubeArrangement>(p + "arrangement", a.arrangement,
-                                                        parseArrangement, arrangementNames());
+                                                        parseArrangement, arrangementOptionNames());
     if (a.arrangement == "faces" && !isFacePattern(a.output))
         throw Error(ErrorKind::Usage, p + "arrangement faces needs {face} in the output, e.g. "
                                           "out_{face}.exr");
@@ -155,8 +136,7 @@ ConvertOptions toConvertOptions(LayoutKind to, const ConvertArgs& a, const std::
     o.exposure = a.exposure;
     o.resample.filter = parseOrThrow<Filter>(p + "filter", a.filter, parseFilter, filterNames());
     o.resample.threads = a.threads;
-    o.nan =
-        parseOrThrow<NanPolicy>(p + "nan", a.nan, parseNanPolicy, {"keep", "zero", "neighbors"});
+    o.nan = parseOrThrow<NanPolicy>(p + "nan", a.nan, parseNanPolicy, nanPolicyNames());
     o.colourspaceIn = a.colourIn;
     o.colourspaceOut = a.colourOut;
     o.ocioConfig = a.ocioConfig;

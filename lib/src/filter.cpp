@@ -1,29 +1,25 @@
 #include <envmap/filter.h>
+#include <envmap/name_table.h>
 
 #include <cmath>
 
 namespace envmap {
 
-const char* filterName(Filter f) {
-    switch (f) {
-        case Filter::Area:
-            return "area";
-        case Filter::Gaussian:
-            return "gaussian";
-        case Filter::Bilinear:
-            return "bilinear";
-        case Filter::Nearest:
-            return "nearest";
-    }
-    return "?";
-}
+namespace {
+constexpr Named<Filter> kFilters[] = {{Filter::Area, "area", {"box"}},
+                                      {Filter::Gaussian, "gaussian"},
+                                      {Filter::Bilinear, "bilinear"},
+                                      {Filter::Nearest, "nearest", {"point"}}};
+}  // namespace
 
+const char* filterName(Filter f) {
+    return nameIn(kFilters, f);
+}
 std::optional<Filter> parseFilter(const std::string& name) {
-    for (Filter f : {Filter::Area, Filter::Gaussian, Filter::Bilinear, Filter::Nearest})
-        if (name == filterName(f)) return f;
-    if (name == "box") return Filter::Area;
-    if (name == "point") return Filter::Nearest;
-    return std::nullopt;
+    return parseIn(kFilters, name);
+}
+std::vector<std::string> filterNames() {
+    return namesIn(kFilters);
 }
 
 std::vector<FilterTap> filterTaps(Filter f, int n, int m) {

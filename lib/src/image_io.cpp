@@ -2,6 +2,7 @@
 #include <OpenImageIO/imageio.h>
 #include <envmap/error.h>
 #include <envmap/image_io.h>
+#include <envmap/name_table.h>
 #include <envmap/parallel.h>
 #include <png.h>
 #include <unistd.h>
@@ -20,27 +21,22 @@
 namespace fs = std::filesystem;
 namespace envmap {
 
-const char* pixelTypeName(PixelType t) {
-    switch (t) {
-        case PixelType::Auto:
-            return "auto";
-        case PixelType::Half:
-            return "half";
-        case PixelType::Float:
-            return "float";
-        case PixelType::UInt8:
-            return "uint8";
-        case PixelType::UInt16:
-            return "uint16";
-    }
-    return "?";
-}
+namespace {
+constexpr Named<PixelType> kPixelTypes[] = {{PixelType::Auto, "auto"},
+                                            {PixelType::Half, "half"},
+                                            {PixelType::Float, "float"},
+                                            {PixelType::UInt8, "uint8"},
+                                            {PixelType::UInt16, "uint16"}};
+}  // namespace
 
+const char* pixelTypeName(PixelType t) {
+    return nameIn(kPixelTypes, t);
+}
 std::optional<PixelType> parsePixelType(const std::string& n) {
-    for (PixelType t :
-         {PixelType::Auto, PixelType::Half, PixelType::Float, PixelType::UInt8, PixelType::UInt16})
-        if (n == pixelTypeName(t)) return t;
-    return std::nullopt;
+    return parseIn(kPixelTypes, n);
+}
+std::vector<std::string> pixelTypeNames() {
+    return namesIn(kPixelTypes);
 }
 
 size_t defaultMemoryBudget() {

@@ -1,5 +1,6 @@
 #include <envmap/error.h>
 #include <envmap/layout.h>
+#include <envmap/name_table.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,11 +11,7 @@
 namespace envmap {
 namespace {
 
-struct NameEntry {
-    LayoutKind kind;
-    const char* name;
-};
-constexpr NameEntry kLayoutNames[] = {
+constexpr Named<LayoutKind> kLayouts[] = {
     {LayoutKind::LatLong, "latlong"},
     {LayoutKind::Cube, "cube"},
     {LayoutKind::Angular, "angular"},
@@ -24,94 +21,61 @@ constexpr NameEntry kLayoutNames[] = {
     {LayoutKind::EqualAreaOctahedral, "octahedral-equal-area"},
 };
 
+constexpr Named<Convention> kConventions[] = {
+    {Convention::GL, "gl", {"opengl", "cmft", "py360convert"}},
+    {Convention::FFmpeg, "ffmpeg", {"v360"}},
+    {Convention::OpenEXR, "openexr", {"exr", "oiio", "openimageio"}},
+    {Convention::Blender, "blender", {"cycles"}},
+    {Convention::HDRShop, "hdrshop"},
+    {Convention::LegacyGL, "envmap0-gl"},
+    {Convention::LegacyZUp, "envmap0-zup", {"zup", "z-up"}},
+};
+
+constexpr Named<CubeArrangement> kArrangements[] = {
+    {CubeArrangement::HCross, "hcross"}, {CubeArrangement::VCross, "vcross"},
+    {CubeArrangement::HStrip, "hstrip"}, {CubeArrangement::VStrip, "vstrip"},
+    {CubeArrangement::Grid3x2, "3x2"},   {CubeArrangement::OpenEXR, "exr"},
+};
+
 }  // namespace
 
 const char* layoutName(LayoutKind kind) {
-    for (const auto& e : kLayoutNames)
-        if (e.kind == kind) return e.name;
-    return "?";
+    return nameIn(kLayouts, kind);
 }
-
 std::optional<LayoutKind> parseLayoutName(const std::string& name) {
-    for (const auto& e : kLayoutNames)
-        if (name == e.name) return e.kind;
-    return std::nullopt;
+    return parseIn(kLayouts, name);
+}
+std::vector<std::string> layoutNames() {
+    return namesIn(kLayouts);
 }
 
 const std::vector<LayoutKind>& allLayoutKinds() {
     static const std::vector<LayoutKind> all = [] {
         std::vector<LayoutKind> v;
-        for (const auto& e : kLayoutNames) v.push_back(e.kind);
+        for (const auto& e : kLayouts) v.push_back(e.value);
         return v;
     }();
     return all;
 }
 
-namespace {
-struct ConventionEntry {
-    Convention convention;
-    const char* name;
-    const char* aliases[4];
-};
-// One table: the name written into files and printed first, then what else parses.
-constexpr ConventionEntry kConventions[] = {
-    {Convention::GL, "gl", {"opengl", "cmft", "py360convert", nullptr}},
-    {Convention::FFmpeg, "ffmpeg", {"v360", nullptr}},
-    {Convention::OpenEXR, "openexr", {"exr", "oiio", "openimageio"}},
-    {Convention::Blender, "blender", {"cycles", nullptr}},
-    {Convention::HDRShop, "hdrshop", {nullptr}},
-    {Convention::LegacyGL, "envmap0-gl", {nullptr}},
-    {Convention::LegacyZUp, "envmap0-zup", {"zup", "z-up", nullptr}},
-};
-}  // namespace
-
 const char* conventionName(Convention c) {
-    for (const auto& e : kConventions)
-        if (e.convention == c) return e.name;
-    return "?";
+    return nameIn(kConventions, c);
 }
-
 std::optional<Convention> parseConvention(const std::string& name) {
-    for (const auto& e : kConventions) {
-        if (name == e.name) return e.convention;
-        for (const char* a : e.aliases)
-            if (a && name == a) return e.convention;
-    }
-    return std::nullopt;
+    return parseIn(kConventions, name);
 }
-
-const std::vector<std::string>& conventionNames() {
-    static const std::vector<std::string> names = [] {
-        std::vector<std::string> v;
-        for (const auto& e : kConventions) v.push_back(e.name);
-        return v;
-    }();
-    return names;
+std::vector<std::string> conventionNames() {
+    return namesIn(kConventions);
 }
 
 const char* arrangementName(CubeArrangement a) {
-    switch (a) {
-        case CubeArrangement::HCross:
-            return "hcross";
-        case CubeArrangement::VCross:
-            return "vcross";
-        case CubeArrangement::HStrip:
-            return "hstrip";
-        case CubeArrangement::VStrip:
-            return "vstrip";
-        case CubeArrangement::Grid3x2:
-            return "3x2";
-        case CubeArrangement::OpenEXR:
-            return "exr";
-    }
-    return "?";
+    return nameIn(kArrangements, a);
 }
-
 std::optional<CubeArrangement> parseArrangement(const std::string& name) {
-    for (auto a : {CubeArrangement::HCross, CubeArrangement::VCross, CubeArrangement::HStrip,
-                   CubeArrangement::VStrip, CubeArrangement::Grid3x2, CubeArrangement::OpenEXR})
-        if (name == arrangementName(a)) return a;
-    return std::nullopt;
+    return parseIn(kArrangements, name);
+}
+std::vector<std::string> arrangementNames() {
+    return namesIn(kArrangements);
 }
 
 namespace {

@@ -286,7 +286,7 @@ std::vector<BatchJob> loadManifest(const std::string& path) {
         auto to = parseLayoutName(toName);
         if (!to)
             w.fail("to",
-                   "unknown layout '" + toName + "' (one of: " + joinNames(layoutNameList()) + ")");
+                   "unknown layout '" + toName + "' (one of: " + joinNames(layoutNames()) + ")");
         ConvertArgs args = toArgs(merged);
         const int size = args.width > 0 ? args.width / 2 : args.size;
         LayoutKind effective = *to;

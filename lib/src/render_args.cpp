@@ -18,7 +18,7 @@ RenderOptions commonOptions(const RenderArgs& a) {
     o.from = parseLayoutHints(a.from, a.fromConvention, a.fromArrangement);
     o.rotate = parseRotation(a.rotate, a.flip, "--rotate");
     o.exposure = a.exposure;
-    o.nan = parseOption<NanPolicy>("--nan", a.nan, parseNanPolicy, {"keep", "zero", "neighbors"});
+    o.nan = parseOption<NanPolicy>("--nan", a.nan, parseNanPolicy, nanPolicyNames());
     o.filter = parseOption<Filter>("--filter", a.filter, parseFilter, filterNames());
     parseImageSize(a.size, &o.camera.width, &o.camera.height, "--size");
     o.settings.threads = a.threads;

@@ -1,3 +1,4 @@
+#include <envmap/name_table.h>
 #include <envmap/parallel.h>
 #include <envmap/tonemap.h>
 
@@ -6,25 +7,21 @@
 
 namespace envmap {
 
-const char* toneMapName(ToneMap t) {
-    switch (t) {
-        case ToneMap::None:
-            return "none";
-        case ToneMap::Clamp:
-            return "clamp";
-        case ToneMap::Reinhard:
-            return "reinhard";
-        case ToneMap::Filmic:
-            return "filmic";
-    }
-    return "?";
-}
+namespace {
+constexpr Named<ToneMap> kToneMaps[] = {{ToneMap::None, "none"},
+                                        {ToneMap::Clamp, "clamp"},
+                                        {ToneMap::Reinhard, "reinhard"},
+                                        {ToneMap::Filmic, "filmic", {"aces"}}};
+}  // namespace
 
+const char* toneMapName(ToneMap t) {
+    return nameIn(kToneMaps, t);
+}
 std::optional<ToneMap> parseToneMap(const std::string& name) {
-    for (ToneMap t : {ToneMap::None, ToneMap::Clamp, ToneMap::Reinhard, ToneMap::Filmic})
-        if (name == toneMapName(t)) return t;
-    if (name == "aces") return ToneMap::Filmic;
-    return std::nullopt;
+    return parseIn(kToneMaps, name);
+}
+std::vector<std::string> toneMapNames() {
+    return namesIn(kToneMaps);
 }
 
 void toneMapRgb(ToneMap t, float* c) {

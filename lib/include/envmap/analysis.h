@@ -17,6 +17,7 @@ namespace envmap {
 enum class Quantity { SolidAngle, Anisotropy, Resolution };
 const char* quantityName(Quantity q);  // "solid-angle", "anisotropy", "resolution"
 std::optional<Quantity> parseQuantity(const std::string& name);
+std::vector<std::string> quantityNames();
 const char* quantityUnit(Quantity q);  // "sr", "", "deg"
 
 // A texel where a statistic is reached, and its centre direction.

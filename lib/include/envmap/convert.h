@@ -20,6 +20,7 @@ namespace envmap {
 enum class NanPolicy { Keep, Zero, Neighbors };
 const char* nanPolicyName(NanPolicy p);
 std::optional<NanPolicy> parseNanPolicy(const std::string& name);
+std::vector<std::string> nanPolicyNames();
 
 struct ConvertOptions {
     std::string input;   // a file, or a pattern with {face} (six cube faces) / {half}

@@ -51,12 +51,8 @@ Orientation parseRotation(const std::string& text, bool flip, const std::string&
 // "512", "512M", "2G" (MiB by default) -> bytes.
 size_t parseByteSize(const std::string& text, const std::string& option);
 
-// Names accepted by the options, for messages and help.
-std::vector<std::string> layoutNameList();
-const std::vector<std::string>& arrangementNames();  // hcross ... exr faces
-const std::vector<std::string>& filterNames();
-const std::vector<std::string>& pixelTypeNames();  // auto half float uint8 uint16
-const std::vector<std::string>& toneMapNames();    // none clamp reinhard filmic
+// The cube arrangements and "faces" (six files), as --arrangement takes them.
+std::vector<std::string> arrangementOptionNames();
 std::string joinNames(const std::vector<std::string>& names);
 
 // parse(value), or Error(Usage): "OPTION: unknown value 'v' (one of: ...)".

@@ -19,6 +19,7 @@ enum class Filter { Area, Gaussian, Bilinear, Nearest };
 
 const char* filterName(Filter f);
 std::optional<Filter> parseFilter(const std::string& name);
+std::vector<std::string> filterNames();
 
 // A sample position in output-texel units relative to the texel centre, and its weight
 // before the solid-angle density.

@@ -21,6 +21,7 @@ namespace envmap {
 enum class PixelType { Auto, Half, Float, UInt8, UInt16 };
 const char* pixelTypeName(PixelType t);
 std::optional<PixelType> parsePixelType(const std::string& name);  // half float uint8 uint16
+std::vector<std::string> pixelTypeNames();
 
 // Half of the machine's physical memory: the default budget for one decoded image.
 size_t defaultMemoryBudget();

@@ -117,12 +117,14 @@ enum class CubeArrangement { HCross, VCross, HStrip, VStrip, Grid3x2, OpenEXR };
 
 const char* layoutName(LayoutKind kind);  // "latlong", "cube", ..., "octahedral-equal-area"
 std::optional<LayoutKind> parseLayoutName(const std::string& name);
+std::vector<std::string> layoutNames();
 const std::vector<LayoutKind>& allLayoutKinds();
 const char* conventionName(Convention c);  // "gl", "ffmpeg", "openexr", "blender", ...
 std::optional<Convention> parseConvention(const std::string& name);  // names and aliases
-const std::vector<std::string>& conventionNames();                   // the canonical names
+std::vector<std::string> conventionNames();                          // the canonical names
 const char* arrangementName(CubeArrangement a);                      // "hcross", ..., "3x2", "exr"
 std::optional<CubeArrangement> parseArrangement(const std::string& name);
+std::vector<std::string> arrangementNames();
 // The preset when none is given: openexr for OpenEXR's own cube arrangement, else gl.
 Convention defaultConvention(CubeArrangement a);
 

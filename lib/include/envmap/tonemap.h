@@ -17,6 +17,7 @@ enum class ToneMap { None, Clamp, Reinhard, Filmic };
 
 const char* toneMapName(ToneMap t);  // "none", "clamp", "reinhard", "filmic"
 std::optional<ToneMap> parseToneMap(const std::string& name);
+std::vector<std::string> toneMapNames();
 
 // Maps one linear value (per channel curves) or, for reinhard, scales an RGB triple.
 void toneMapRgb(ToneMap t, float* rgb);
