@@ -213,7 +213,8 @@ bool decodePng(std::FILE* f, PngProblem* problem) {
         png_create_read_struct(PNG_LIBPNG_VER_STRING, problem, pngVetError, pngVetWarning);
     if (!png) return false;
     png_infop info = png_create_info_struct(png);
-    png_bytep row = nullptr;
+    // volatile: assigned after setjmp and read after the longjmp back to it (C11 7.13.2.1).
+    png_bytep volatile row = nullptr;
     if (!info || setjmp(png_jmpbuf(png))) {
         std::free(row);
         png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
