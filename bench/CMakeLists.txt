@@ -1,3 +1,3 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_resample bench_resample.cpp)
-target_link_libraries(bench_resample PRIVATE envmap::envmap benchmark::benchmark)
+target_link_libraries(bench_resample PRIVATE envmap::analysis benchmark::benchmark)

@@ -1,9 +1,9 @@
 // Resampling throughput (no I/O): the conversions of the README's speed table, on
 // generated maps. Run: build/bench/bench_resample [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
-#include <envmap/generate.h>
-#include <envmap/layout.h>
-#include <envmap/resample.h>
+#include <envmap/analysis/environment.h>
+#include <envmap/core/layout.h>
+#include <envmap/core/resample.h>
 
 #include <map>
 #include <memory>

@@ -1,9 +1,9 @@
 // libFuzzer target: bytes -> an image file -> read -> detect the layout -> resample to a
 // tiny cube. Every input must end in success or in envmap::Error: no crash, no hang, no
 // sanitizer report. Build: see fuzz/README.md.
-#include <envmap/convert.h>
-#include <envmap/error.h>
-#include <envmap/resample.h>
+#include <envmap/core/error.h>
+#include <envmap/core/resample.h>
+#include <envmap/tasks/convert.h>
 #include <unistd.h>
 
 #include <cstdint>

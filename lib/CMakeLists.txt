@@ -1,10 +1,46 @@
-file(GLOB ENVMAP_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp src/layouts/*.cpp src/render/*.cpp)
-add_library(envmap_lib STATIC ${ENVMAP_LIB_SOURCES})
-add_library(envmap::envmap ALIAS envmap_lib)
-set_target_properties(envmap_lib PROPERTIES OUTPUT_NAME envmap POSITION_INDEPENDENT_CODE ON)
-target_include_directories(envmap_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(envmap_lib
-  PUBLIC Threads::Threads
-  PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::OCIO PNG::PNG nlohmann_json::nlohmann_json
-          tinyobjloader::tinyobjloader)
+# One static library per layer; a layer links only the layers under it and the third-party
+# libraries it needs, so the dependency graph is the architecture (README "Where things are"):
+#
+#   frontend  the option vocabulary shared by the CLI and batch manifests
+#   tasks     file-in/file-out operations: convert, render, compare, analyze, info, generate, batch
+#   analysis  layout analysis, map comparison, heatmaps, reports, analytic environments
+#   render    preview scenes traced against a filtered environment lookup
+#   io        image files (OpenImageIO, OpenEXR, libpng), colour (OpenColorIO), layout detection
+#   core      geometry and sampling: layouts, filters, footprints, pyramid, resampler (no
+#             third-party dependency)
+#
+# Headers and sources sit side by side under lib/envmap/<layer>/ and are included as
+# <envmap/<layer>/name.h>.
+function(envmap_layer layer)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/envmap/${layer}/*.cpp)
+  add_library(envmap_${layer} STATIC ${sources})
+  add_library(envmap::${layer} ALIAS envmap_${layer})
+  set_target_properties(envmap_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(envmap_${layer} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+endfunction()
+
+envmap_layer(core)
+target_link_libraries(envmap_core PUBLIC Threads::Threads)
+
+envmap_layer(io)
+target_link_libraries(envmap_io PUBLIC envmap_core
+  PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::OCIO PNG::PNG)
+
+envmap_layer(render)
+target_link_libraries(envmap_render PUBLIC envmap_core PRIVATE tinyobjloader::tinyobjloader)
+
+envmap_layer(analysis)
+target_link_libraries(envmap_analysis PUBLIC envmap_io
+  PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+
+envmap_layer(tasks)
+target_link_libraries(envmap_tasks PUBLIC envmap_analysis envmap_render
+  PRIVATE nlohmann_json::nlohmann_json)
+
+envmap_layer(frontend)
+target_link_libraries(envmap_frontend PUBLIC envmap_tasks PRIVATE nlohmann_json::nlohmann_json)
+
+# Everything, for the tests and the fuzzer.
+add_library(envmap_all INTERFACE)
+target_link_libraries(envmap_all INTERFACE envmap_frontend)
+add_library(envmap::envmap ALIAS envmap_all)

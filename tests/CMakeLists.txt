@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Unit tests mirror lib/: one executable per module.
+# Unit tests mirror lib/envmap/: one executable per module, in a folder per layer.
 set(ENVMAP_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Shared test material")
 
 # One precompiled header (GoogleTest and the standard library) and one compiled copy of
@@ -15,21 +15,25 @@ target_precompile_headers(envmap_test_support PRIVATE
   <gtest/gtest.h> <algorithm> <cmath> <cstdio> <filesystem> <functional> <map> <memory>
   <string> <vector>)
 
-function(envmap_unit_test name)
-  add_executable(${name} unit/${name}.cpp)
+function(envmap_unit_test name src)
+  add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE envmap_test_support GTest::gtest_main OpenEXR::OpenEXR)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
   target_precompile_headers(${name} REUSE_FROM envmap_test_support)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-file(GLOB unit_tests CONFIGURE_DEPENDS unit/test_*.cpp)
+# unit/<layer>/test_<module>.cpp, as lib/envmap/<layer>/<module>.cpp
+file(GLOB unit_tests CONFIGURE_DEPENDS unit/*/test_*.cpp)
 foreach(src IN LISTS unit_tests)
   get_filename_component(name ${src} NAME_WE)
-  if(NOT name STREQUAL "test_support")
-    envmap_unit_test(${name})
-  endif()
+  envmap_unit_test(${name} ${src})
 endforeach()
+
+# The core layer links and works with no other layer and no third-party library.
+add_executable(test_core_alone unit/core/core_alone.cpp)
+target_link_libraries(test_core_alone PRIVATE envmap::core)
+add_test(NAME CoreAlone.ResamplesWithoutAnyOtherLayer COMMAND test_core_alone)
 
 # End-to-end: the real CLI on real files.
 function(envmap_e2e_test name)

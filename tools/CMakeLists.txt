@@ -1,2 +1,5 @@
-add_executable(envmap envmap.cpp)
-target_link_libraries(envmap PRIVATE envmap::envmap CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The CLI: main.cpp dispatches, commands/<name>.cpp registers and runs one subcommand (or a
+# family: to-*, render/to-perspective, compare/roundtrip), cli.cpp holds what they share.
+file(GLOB ENVMAP_COMMANDS CONFIGURE_DEPENDS commands/*.cpp)
+add_executable(envmap main.cpp cli.cpp ${ENVMAP_COMMANDS})
+target_link_libraries(envmap PRIVATE envmap::frontend CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -2,8 +2,8 @@
 // image comparisons.
 #pragma once
 
-#include <envmap/image.h>
-#include <envmap/layout.h>
+#include <envmap/core/image.h>
+#include <envmap/core/layout.h>
 
 #include <filesystem>
 #include <string>

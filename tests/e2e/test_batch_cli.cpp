@@ -1,6 +1,6 @@
 // `envmap batch` end to end: the real CLI, interrupted by SIGTERM mid-way and rerun.
-#include <envmap/generate.h>
-#include <envmap/image_io.h>
+#include <envmap/analysis/environment.h>
+#include <envmap/io/image_io.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>

@@ -1,8 +1,8 @@
 // End-to-end: runs the envmap executable on the shipped sample maps and the real maps in
 // ../shared/maps, and compares what it writes with independent references.
-#include <envmap/convert.h>
-#include <envmap/flux.h>
-#include <envmap/image_io.h>
+#include <envmap/core/flux.h>
+#include <envmap/io/image_io.h>
+#include <envmap/tasks/convert.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 

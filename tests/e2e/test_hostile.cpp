@@ -1,11 +1,11 @@
 // Hostile input and hostile conditions: fuzzed, truncated and corrupted files through
 // `info` and every `to-X`; signals during a write; concurrent writers; a full disk. The
 // rule everywhere: a one-line error, exit code 1 or 2, no output and no temporary left.
-#include <envmap/convert.h>
-#include <envmap/error.h>
-#include <envmap/image_io.h>
-#include <gtest/gtest.h>
+#include <envmap/core/error.h>
+#include <envmap/io/image_io.h>
+#include <envmap/tasks/convert.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/mount.h>

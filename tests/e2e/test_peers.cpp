@@ -11,8 +11,8 @@
 // it fails.
 #include <Imath/ImathVec.h>
 #include <OpenImageIO/texture.h>
-#include <envmap/image_io.h>
-#include <envmap/layout.h>
+#include <envmap/core/layout.h>
+#include <envmap/io/image_io.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>

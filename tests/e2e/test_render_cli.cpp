@@ -1,7 +1,7 @@
 // End-to-end: `envmap render` and `envmap to-perspective` on the shipped sample maps and a
 // generated OBJ file; the perspective view against the procedural sky's own formula.
-#include <envmap/generate.h>
-#include <envmap/image_io.h>
+#include <envmap/analysis/environment.h>
+#include <envmap/io/image_io.h>
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,7 +1,7 @@
 // Helpers shared by the unit tests: deterministic random directions and layout sets.
 #pragma once
 
-#include <envmap/layout.h>
+#include <envmap/core/layout.h>
 
 #include <random>
 #include <string>

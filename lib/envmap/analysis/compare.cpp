@@ -1,0 +1,166 @@
+#include <envmap/analysis/compare.h>
+#include <envmap/core/error.h>
+#include <envmap/core/flux.h>
+#include <envmap/io/image_io.h>
+#include <envmap/core/resample.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace envmap {
+namespace {
+
+// Valid texels of a layout (positive solid angle), for sizing the grid.
+double usedTexels(const Layout& L) {
+    double n = 0;
+    std::vector<double> om(L.width());
+    for (int j = 0; j < L.height(); ++j) {
+        L.rowSolidAngles(j, om.data());
+        for (double w : om) n += w > 0;
+    }
+    return n;
+}
+
+}  // namespace
+
+double Comparison::worstRelRmse() const {
+    double w = 0;
+    for (const auto& c : channels) w = std::max(w, c.relRmse);
+    return w;
+}
+
+Comparison compareMaps(const Image& a, const Layout& la, const Image& b, const Layout& lb,
+                       const CompareOptions& o) {
+    const int nc = std::min(a.channels, b.channels);
+    if (nc <= 0) throw Error(ErrorKind::Usage, "the maps share no channel");
+    Comparison c;
+    c.a = la.spec();
+    c.b = lb.spec();
+    // Twice the finer map's texel count: every texel of either map is seen by about two
+    // samples, so the comparison resolves both. Capped at 2048^2 (4M directions).
+    c.gridSize = o.gridSize > 0 ? o.gridSize
+                                : std::clamp(static_cast<int>(std::ceil(std::sqrt(
+                                                 2 * std::max(usedTexels(la), usedTexels(lb))))),
+                                             16, 2048);
+    c.gridSize += c.gridSize % 2;  // the equal-area octahedral square needs an even side
+    auto grid = makeLayout(LayoutSpec::withSize(LayoutKind::EqualAreaOctahedral, c.gridSize));
+    ResampleOptions ro;
+    ro.threads = o.threads;
+    const Image ga = resample(a, la, *grid, ro).image;
+    const Image gb = resample(b, lb, *grid, ro).image;
+    const std::vector<double> fa = computeFlux(a, la, o.threads),
+                              fb = computeFlux(b, lb, o.threads);
+
+    const size_t n = static_cast<size_t>(grid->width()) * grid->height();
+    c.difference =
+        Image(grid->width(), grid->height(), nc,
+              std::vector<std::string>(a.channelNames.begin(), a.channelNames.begin() + nc));
+    for (int k = 0; k < nc; ++k) {
+        ChannelComparison ch;
+        ch.name = a.channelNames[k];
+        double se = 0, sa = 0, peak = 0;
+        size_t worst = 0;
+        for (size_t t = 0; t < n; ++t) {
+            const double va = ga.pixels[t * ga.channels + k], vb = gb.pixels[t * gb.channels + k];
+            const double e = vb - va;
+            c.difference.pixels[t * nc + k] = static_cast<float>(e);
+            se += e * e;
+            sa += va * va;
+            peak = std::max(peak, va);
+            if (std::abs(e) > ch.maxAbs) ch.maxAbs = std::abs(e), worst = t;
+        }
+        ch.rmse = std::sqrt(se / n);
+        ch.relRmse = sa > 0 ? std::sqrt(se / sa) : (se > 0 ? HUGE_VAL : 0.0);
+        ch.peak = o.peak > 0 ? o.peak : peak;
+        ch.psnr = ch.rmse > 0 ? 20 * std::log10(ch.peak / ch.rmse) : HUGE_VAL;
+        const int wi = static_cast<int>(worst % grid->width()),
+                  wj = static_cast<int>(worst / grid->width());
+        grid->direction({wi + 0.5, wj + 0.5}, &ch.maxDirection);
+        ch.fluxA = fa[k];
+        ch.fluxB = fb[k];
+        ch.fluxRatio = fa[k] != 0 ? fb[k] / fa[k] : (fb[k] == 0 ? 1.0 : HUGE_VAL);
+        c.channels.push_back(ch);
+    }
+    return c;
+}
+
+Comparison roundTrip(const Image& img, const Layout& layout, const LayoutSpec& via,
+                     const CompareOptions& o) {
+    auto mid = makeLayout(via);
+    ResampleOptions ro;
+    ro.threads = o.threads;
+    const Image there = resample(img, layout, *mid, ro).image;
+    const Image back = resample(there, *mid, layout, ro).image;
+    Comparison c = compareMaps(img, layout, back, layout, o);
+    c.via = via;
+    return c;
+}
+
+Image differenceLatLong(const Comparison& c, int width, int threads) {
+    auto grid = makeLayout(LayoutSpec::withSize(LayoutKind::EqualAreaOctahedral, c.gridSize));
+    auto ll = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, width / 2));
+    ResampleOptions ro;
+    ro.threads = threads;
+    return resample(c.difference, *grid, *ll, ro).image;
+}
+
+std::string toJson(const Comparison& c) {
+    nlohmann::ordered_json j;
+    j["a"] = c.a.describe();
+    j["b"] = c.b.describe();
+    if (c.via) j["via"] = c.via->describe();
+    j["grid"] = {{"layout", "octahedral-equal-area"},
+                 {"size", c.gridSize},
+                 {"directions", static_cast<long long>(c.gridSize) * c.gridSize}};
+    j["channels"] = nlohmann::ordered_json::array();
+    auto num = [](double v) {  // JSON has no infinity: null stands for it
+        return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+    };
+    for (const auto& ch : c.channels)
+        j["channels"].push_back(
+            {{"name", ch.name},
+             {"rmse", ch.rmse},
+             {"relative_rmse", num(ch.relRmse)},
+             {"psnr_db", num(ch.psnr)},
+             {"peak", ch.peak},
+             {"max_abs_error", ch.maxAbs},
+             {"max_abs_error_direction", {ch.maxDirection.x, ch.maxDirection.y, ch.maxDirection.z}},
+             {"flux_a", ch.fluxA},
+             {"flux_b", ch.fluxB},
+             {"flux_ratio", num(ch.fluxRatio)}});
+    j["worst_relative_rmse"] = num(c.worstRelRmse());
+    return j.dump(2);
+}
+
+std::string toText(const Comparison& c) {
+    std::ostringstream s;
+    char buf[512];
+    s << "A: " << c.a.describe() << "\n";
+    if (c.via)
+        s << "B: A converted to " << c.via->describe() << " and back\n";
+    else
+        s << "B: " << c.b.describe() << "\n";
+    std::snprintf(buf, sizeof buf, "sampled on %d x %d equal-area directions\n", c.gridSize,
+                  c.gridSize);
+    s << buf;
+    std::snprintf(buf, sizeof buf, "  %-8s %11s %11s %9s %11s %-24s %11s %11s %9s\n", "channel",
+                  "rmse", "rel. rmse", "psnr dB", "max |B-A|", "at direction", "flux A", "flux B",
+                  "B/A");
+    s << buf;
+    for (const auto& ch : c.channels) {
+        char dir[64];
+        std::snprintf(dir, sizeof dir, "(%.3f, %.3f, %.3f)", ch.maxDirection.x, ch.maxDirection.y,
+                      ch.maxDirection.z);
+        std::snprintf(buf, sizeof buf,
+                      "  %-8s %11.4e %11.4e %9.2f %11.4e %-24s %11.5g %11.5g %9.6f\n",
+                      ch.name.c_str(), ch.rmse, ch.relRmse, ch.psnr, ch.maxAbs, dir, ch.fluxA,
+                      ch.fluxB, ch.fluxRatio);
+        s << buf;
+    }
+    return s.str();
+}
+
+}  // namespace envmap

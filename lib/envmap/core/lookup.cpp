@@ -1,0 +1,54 @@
+#include <envmap/core/lookup.h>
+
+#include <algorithm>
+
+#include <envmap/core/footprint.h>
+
+namespace envmap {
+
+EnvironmentLookup::EnvironmentLookup(const Image& image, const Layout& layout, Filter filter,
+                                     int maxSamplesPerAxis, int threads)
+    : pyramid_(image, layout, threads,
+               filter == Filter::Area || filter == Filter::Gaussian ? -1 : 0),
+      filter_(filter),
+      cap_(std::max(1, maxSamplesPerAxis)),
+      maxLevel_(pyramid_.levels() - 1) {
+    if (filter == Filter::Area || filter == Filter::Gaussian) {
+        taps_.resize(static_cast<size_t>(cap_) * cap_);
+        for (int m = 1; m <= cap_; ++m)
+            for (int n = 1; n <= cap_; ++n)
+                taps_[(m - 1) * cap_ + (n - 1)] = filterTaps(filter, n, m);
+    }
+}
+
+void EnvironmentLookup::sample(Vec3 d, Vec3 dx, Vec3 dy, float* out) const {
+    if (filter_ == Filter::Nearest) return pyramid_.nearest(d, out);
+    if (filter_ == Filter::Bilinear) return pyramid_.bilinear(0, d, out);
+    const Layout& from = pyramid_.layout(0);
+    const Jacobian chords{dx, dy};
+    double a, b;
+    detail::footprint(from.jacobianAt(d), chords, &a, &b);
+    if (std::max(a, b) > 8) detail::secantFootprint(from, d, chords, &a, &b);
+    const detail::LevelChooser chooser{cap_, maxLevel_,
+                                       double(std::max(from.width(), from.height()))};
+    int level, n, m;
+    chooser.choose(
+        a, b, [&] { return detail::directionExtents(from, d, chords); }, 1, &level, &n, &m);
+    if (n == 1 && m == 1 && filter_ == Filter::Area) return pyramid_.bilinear(level, d, out);
+    const int nc = channels();
+    float sample[64];
+    std::vector<float> wide(nc > 64 ? nc : 0);
+    float* s = nc > 64 ? wide.data() : sample;
+    double acc[64] = {};
+    std::vector<double> wideAcc(nc > 64 ? nc : 0, 0.0);
+    double* ac = nc > 64 ? wideAcc.data() : acc;
+    double wsum = 0;
+    for (const FilterTap& t : taps_[(m - 1) * cap_ + (n - 1)]) {
+        pyramid_.bilinear(level, normalize(d + t.dx * dx + t.dy * dy), s);
+        for (int k = 0; k < nc; ++k) ac[k] += t.weight * s[k];
+        wsum += t.weight;
+    }
+    for (int k = 0; k < nc; ++k) out[k] = static_cast<float>(ac[k] / wsum);
+}
+
+}  // namespace envmap

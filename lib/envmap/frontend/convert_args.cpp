@@ -1,0 +1,158 @@
+#include <envmap/frontend/convert_args.h>
+#include <envmap/core/error.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace envmap {
+namespace {
+
+template <class T, class F>
+T parseOrThrow(const std::string& what, const std::string& v, F parse,
+               const std::vector<std::string>& names) {
+    return parseOption<T>(what, v, parse, names);
+}
+
+}  // namespace
+
+std::vector<double> parseNumberList(const std::string& s, size_t minCount, size_t maxCount,
+                                    const std::string& option, const std::string& form) {
+    std::vector<double> v;
+    std::stringstream ss(s);
+    std::string part;
+    while (std::getline(ss, part, ',')) {
+        size_t used = 0;
+        double x = 0;
+        try {
+            x = std::stod(part, &used);
+        } catch (...) {
+            used = 0;
+        }
+        if (used == 0 || part.find_first_not_of(" \t", used) != std::string::npos ||
+            !std::isfinite(x))
+            throw Error(ErrorKind::Usage, option + ": '" + part + "' is not a number");
+        v.push_back(x);
+    }
+    if (v.size() < minCount || v.size() > maxCount)
+        throw Error(ErrorKind::Usage, option + " takes " + form + " (got '" + s + "')");
+    return v;
+}
+
+Orientation parseRotation(const std::string& s, bool flip, const std::string& option) {
+    Orientation o;
+    o.flip = flip;
+    if (s.empty()) return o;
+    const std::vector<double> v = parseNumberList(s, 1, 3, option, "yaw,pitch,roll");
+    o.yawDeg = v[0];
+    o.pitchDeg = v.size() > 1 ? v[1] : 0;
+    o.rollDeg = v.size() > 2 ? v[2] : 0;
+    return o;
+}
+
+std::vector<std::string> arrangementOptionNames() {
+    std::vector<std::string> v = arrangementNames();
+    v.push_back("faces");
+    return v;
+}
+
+std::string joinNames(const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& n : v) s += (s.empty() ? "" : ", ") + n;
+    return s;
+}
+
+size_t parseByteSize(const std::string& s, const std::string& option) {
+    size_t pos = 0;
+    double v = 0;
+    try {
+        v = std::stod(s, &pos);
+    } catch (...) {
+        throw Error(ErrorKind::Usage, option + ": '" + s + "' is not a size (e.g. 512M, 8G)");
+    }
+    const std::string unit = s.substr(pos);
+    double mul = 1 << 20;
+    if (unit == "G" || unit == "GiB" || unit == "g")
+        mul = double(1 << 30);
+    else if (unit == "K" || unit == "KiB" || unit == "k")
+        mul = 1 << 10;
+    else if (!unit.empty() && unit != "M" && unit != "MiB" && unit != "m")
+        throw Error(ErrorKind::Usage, option + ": unknown unit '" + unit + "' (use M or G)");
+    if (!(v > 0)) throw Error(ErrorKind::Usage, option + " must be positive");
+    return static_cast<size_t>(v * mul);
+}
+
+PresetChoice parsePreset(const std::string& conv, const std::string& arr, const std::string& p) {
+    PresetChoice c;
+    if (!arr.empty())
+        c.arrangement = parseOrThrow<CubeArrangement>(p + "arrangement", arr, parseArrangement,
+                                                      arrangementOptionNames());
+    if (!conv.empty())
+        c.convention =
+            parseOrThrow<Convention>(p + "convention", conv, parseConvention, conventionNames());
+    if (arr.empty() && c.convention == Convention::OpenEXR)
+        c.arrangement = CubeArrangement::OpenEXR;
+    if (conv.empty()) c.convention = defaultConvention(c.arrangement);
+    return c;
+}
+
+LayoutHints parseLayoutHints(const std::string& from, const std::string& conv,
+                             const std::string& arr, const std::string& p) {
+    LayoutHints h;
+    if (!from.empty())
+        h.kind = parseOrThrow<LayoutKind>(p + "from", from, parseLayoutName, layoutNames());
+    if (!conv.empty())
+        h.convention = parseOrThrow<Convention>(p + "from-convention", conv, parseConvention,
+                                                conventionNames());
+    if (!arr.empty())
+        h.arrangement = parseOrThrow<CubeArrangement>(p + "from-arrangement", arr, parseArrangement,
+                                                      arrangementOptionNames());
+    return h;
+}
+
+void toFileOptions(const FileArgs& a, FileOptions* f, const std::string& p) {
+    FileOptions& o = *f;
+    o.input = a.input;
+    o.output = a.output;
+    o.from = parseLayoutHints(a.from, a.fromConvention, a.fromArrangement, p);
+    o.rotate = parseRotation(a.rotate, a.flip, p + "rotate");
+    o.exposure = a.exposure;
+    o.nan = parseOrThrow<NanPolicy>(p + "nan", a.nan, parseNanPolicy, nanPolicyNames());
+    o.colourspaceIn = a.colourIn;
+    o.colourspaceOut = a.colourOut;
+    o.ocioConfig = a.ocioConfig;
+    o.write.type =
+        parseOrThrow<PixelType>(p + "format", a.format, parsePixelType, pixelTypeNames());
+    o.write.compression = a.compression;
+    o.write.overwrite = a.force;
+    if (!a.toneMap.empty())
+        o.toneMap = parseOrThrow<ToneMap>(p + "tonemap", a.toneMap, parseToneMap, toneMapNames());
+    if (!a.maxMemory.empty()) o.maxBytes = parseByteSize(a.maxMemory, p + "max-memory");
+}
+
+ConvertOptions toConvertOptions(LayoutKind to, const ConvertArgs& a, const std::string& p) {
+    ConvertOptions o;
+    toFileOptions(a, &o, p);
+    o.to = to;
+    if (to == LayoutKind::Octahedral && a.equalArea) o.to = LayoutKind::EqualAreaOctahedral;
+    if (a.size < 0 || a.width < 0)
+        throw Error(ErrorKind::Usage, p + "size and " + p + "width must be positive");
+    o.size = a.size;
+    if (a.width > 0) {
+        if (a.width % 2) throw Error(ErrorKind::Usage, p + "width must be even (lat-long is 2:1)");
+        o.size = a.width / 2;
+    }
+    if (!a.convention.empty())
+        o.toConvention = parseOrThrow<Convention>(p + "convention", a.convention, parseConvention,
+                                                  conventionNames());
+    if (!a.arrangement.empty() && a.arrangement != "faces")
+        o.toArrangement = parseOrThrow<CubeArrangement>(p + "arrangement", a.arrangement,
+                                                        parseArrangement, arrangementOptionNames());
+    if (a.arrangement == "faces" && !isFacePattern(a.output))
+        throw Error(ErrorKind::Usage, p + "arrangement faces needs {face} in the output, e.g. "
+                                          "out_{face}.exr");
+    o.resample.filter = parseOrThrow<Filter>(p + "filter", a.filter, parseFilter, filterNames());
+    o.resample.threads = a.threads;
+    return o;
+}
+
+}  // namespace envmap

@@ -1,0 +1,634 @@
+#include <OpenEXR/openexr.h>
+#include <OpenImageIO/imageio.h>
+#include <envmap/core/error.h>
+#include <envmap/io/image_io.h>
+#include <envmap/io/temporary_files.h>
+#include <envmap/core/name_table.h>
+#include <envmap/core/parallel.h>
+#include <png.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+namespace fs = std::filesystem;
+namespace envmap {
+
+namespace {
+constexpr Named<PixelType> kPixelTypes[] = {{PixelType::Auto, "auto"},
+                                            {PixelType::Half, "half"},
+                                            {PixelType::Float, "float"},
+                                            {PixelType::UInt8, "uint8"},
+                                            {PixelType::UInt16, "uint16"}};
+}  // namespace
+
+const char* pixelTypeName(PixelType t) {
+    return nameIn(kPixelTypes, t);
+}
+std::optional<PixelType> parsePixelType(const std::string& n) {
+    return parseIn(kPixelTypes, n);
+}
+std::vector<std::string> pixelTypeNames() {
+    return namesIn(kPixelTypes);
+}
+
+size_t defaultMemoryBudget() {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || page <= 0) return size_t(4) << 30;
+    return static_cast<size_t>(pages) * static_cast<size_t>(page) / 2;
+}
+
+namespace {
+
+// Attributes worth carrying from an input file to its conversions.
+bool carried(const std::string& name) {
+    static const std::set<std::string> keep = {"Artist",          "Copyright", "ImageDescription",
+                                               "DocumentName",    "Software",  "DateTime",
+                                               "oiio:ColorSpace", "owner",     "comments"};
+    return keep.count(name) || name.rfind("envmap:", 0) == 0 || name == "textureformat" ||
+           name == "oiio:sampleborder";
+}
+
+PixelType fromTypeDesc(OIIO::TypeDesc t) {
+    if (t == OIIO::TypeDesc::HALF) return PixelType::Half;
+    if (t == OIIO::TypeDesc::UINT8 || t == OIIO::TypeDesc::INT8) return PixelType::UInt8;
+    if (t == OIIO::TypeDesc::UINT16 || t == OIIO::TypeDesc::INT16) return PixelType::UInt16;
+    return PixelType::Float;
+}
+
+OIIO::TypeDesc toTypeDesc(PixelType t) {
+    switch (t) {
+        case PixelType::Half:
+            return OIIO::TypeDesc::HALF;
+        case PixelType::UInt8:
+            return OIIO::TypeDesc::UINT8;
+        case PixelType::UInt16:
+            return OIIO::TypeDesc::UINT16;
+        default:
+            return OIIO::TypeDesc::FLOAT;
+    }
+}
+
+std::string lowerExt(const std::string& path) {
+    std::string e = fs::path(path).extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+    return e;
+}
+
+std::string oneLine(std::string s) {
+    for (char& c : s)
+        if (c == '\n' || c == '\r') c = ' ';
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    return s.empty() ? std::string("unknown error") : s;
+}
+
+// The first problem OpenEXRCore reports while parsing a header (it reports some, such as an
+// attribute whose declared size exceeds the file, without failing the parse).
+thread_local std::string tExrProblem;
+extern "C" void quietExrError(exr_const_context_t, exr_result_t, const char* msg) {
+    if (tExrProblem.empty()) tExrProblem = msg ? msg : "unknown error";
+}
+
+// OpenEXR files are vetted with OpenEXR's own header parser (OpenEXRCore) before
+// OpenImageIO opens them: its tiled reader allocates a buffer for a whole tile up front,
+// so a forged tile size (found by fuzzing: 69094x4616 tiles in a 64x64 image) costs
+// gigabytes before any pixel is read.
+void vetOpenExrHeader(const std::string& path) {
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.error_handler_fn = quietExrError;
+    // Strict parsing fails on what the C++ reader would trust and allocate (a 1.35 GB
+    // string attribute in a 615-byte file, found by fuzzing).
+    init.flags |= EXR_CONTEXT_FLAG_STRICT_HEADER;
+    exr_context_t ctx = nullptr;
+    tExrProblem.clear();
+    const exr_result_t rv = exr_start_read(&ctx, path.c_str(), &init);
+    if (rv != EXR_ERR_SUCCESS || !tExrProblem.empty()) {
+        if (ctx) exr_finish(&ctx);
+        throw Error(ErrorKind::Input,
+                    path + ": corrupt OpenEXR header: " +
+                        (tExrProblem.empty() ? std::string(exr_get_default_error_message(rv))
+                                             : tExrProblem));
+    }
+    std::string problem;
+    exr_storage_t storage;
+    exr_attr_box2i_t dw;
+    const exr_attr_chlist_t* channels = nullptr;
+    if (exr_get_storage(ctx, 0, &storage) == EXR_ERR_SUCCESS &&
+        (storage == EXR_STORAGE_TILED || storage == EXR_STORAGE_DEEP_TILED) &&
+        exr_get_data_window(ctx, 0, &dw) == EXR_ERR_SUCCESS &&
+        exr_get_channels(ctx, 0, &channels) == EXR_ERR_SUCCESS) {
+        uint32_t tx = 0, ty = 0;
+        exr_tile_level_mode_t lm;
+        exr_tile_round_mode_t rm;
+        if (exr_get_tile_descriptor(ctx, 0, &tx, &ty, &lm, &rm) == EXR_ERR_SUCCESS) {
+            const double w = double(dw.max.x) - dw.min.x + 1, h = double(dw.max.y) - dw.min.y + 1;
+            const double nc = channels ? std::max(1, channels->num_channels) : 1;
+            const double tileBytes = double(tx) * ty * nc * sizeof(float);
+            if (tileBytes > std::max(w * h * nc * sizeof(float), double(64 << 20)))
+                problem = std::to_string(tx) + "x" + std::to_string(ty) + " tiles for a " +
+                          std::to_string(static_cast<long long>(w)) + "x" +
+                          std::to_string(static_cast<long long>(h)) + " image";
+        }
+    }
+    exr_finish(&ctx);
+    if (!problem.empty()) throw Error(ErrorKind::Input, path + ": corrupt header: " + problem);
+}
+
+// The OpenImageIO reader for a file, chosen by its first bytes. OpenImageIO's own open()
+// falls back to trying every plugin it has when the extension's reader fails, and some of
+// those (found by fuzzing) allocate gigabytes on a 575-byte file; envmap reads only the
+// formats it documents, recognised by content, so a mislabelled file still works.
+const char* readerFor(const std::string& path) {
+    unsigned char m[8] = {0};
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return nullptr;
+    const size_t n = std::fread(m, 1, sizeof m, f);
+    std::fclose(f);
+    if (n >= 4 && m[0] == 0x76 && m[1] == 0x2f && m[2] == 0x31 && m[3] == 0x01) return "openexr";
+    if (n >= 8 && m[0] == 0x89 && m[1] == 'P' && m[2] == 'N' && m[3] == 'G') return "png";
+    if (n >= 2 && m[0] == '#' && m[1] == '?') return "hdr";
+    if (n >= 2 && m[0] == 'P' && (m[1] == 'F' || m[1] == 'f')) return "pnm";
+    if (n >= 3 && m[0] == 0xFF && m[1] == 0xD8 && m[2] == 0xFF) return "jpeg";
+    if (n >= 4 && ((m[0] == 'I' && m[1] == 'I' && m[2] == 42 && m[3] == 0) ||
+                   (m[0] == 'M' && m[1] == 'M' && m[2] == 0 && m[3] == 42)))
+        return "tiff";
+    return nullptr;
+}
+
+// libpng allocates a chunk's declared length before reading it; a tEXt chunk declaring
+// 1.3 GB in a 575-byte file (found by fuzzing) cost 1.4 GB and 8 s. Chunk lengths are
+// checked against the file size first (PNG spec section 5.3: length, type, data, CRC).
+void vetPngChunks(const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return;
+    std::fseek(f, 0, SEEK_END);
+    const long size = std::ftell(f);
+    long pos = 8;
+    std::string problem;
+    unsigned char h[8];
+    while (pos + 8 <= size) {
+        std::fseek(f, pos, SEEK_SET);
+        if (std::fread(h, 1, 8, f) != 8) break;
+        const unsigned long len =
+            (unsigned long)h[0] << 24 | (unsigned long)h[1] << 16 | (unsigned long)h[2] << 8 | h[3];
+        const std::string type(reinterpret_cast<const char*>(h + 4), 4);
+        if (len > static_cast<unsigned long>(size - pos)) {
+            problem = "chunk " + type + " declares " + std::to_string(len) + " bytes in a " +
+                      std::to_string(size) + "-byte file";
+            break;
+        }
+        if (type == "IEND") break;
+        pos += 12 + static_cast<long>(len);
+    }
+    std::fclose(f);
+    if (!problem.empty()) throw Error(ErrorKind::Input, path + ": corrupt PNG: " + problem);
+}
+
+// OpenImageIO 2.4 reads PNG with libpng's default error handler, which prints "libpng
+// error: ..." on stderr before OpenImageIO reports the failure. Redirecting the process's
+// stderr around a decode is not the library's to do (concurrent decodes in `batch -j`
+// restored it out of order and lost error lines), so a PNG is first decoded here, row by
+// row into one discarded row, by libpng with handlers that keep the message: a file that
+// passes decodes the same way again in OpenImageIO, and one that fails never reaches it.
+struct PngProblem {
+    char message[256] = {};
+};
+extern "C" void pngVetError(png_structp png, png_const_charp msg) {
+    auto* p = static_cast<PngProblem*>(png_get_error_ptr(png));
+    std::snprintf(p->message, sizeof p->message, "%s", msg ? msg : "unknown error");
+    png_longjmp(png, 1);
+}
+extern "C" void pngVetWarning(png_structp, png_const_charp) {}
+
+// Plain C state only between setjmp and the decode: libpng's longjmp skips destructors.
+bool decodePng(std::FILE* f, PngProblem* problem) {
+    png_structp png =
+        png_create_read_struct(PNG_LIBPNG_VER_STRING, problem, pngVetError, pngVetWarning);
+    if (!png) return false;
+    png_infop info = png_create_info_struct(png);
+    // volatile: assigned after setjmp and read after the longjmp back to it (C11 7.13.2.1).
+    png_bytep volatile row = nullptr;
+    if (!info || setjmp(png_jmpbuf(png))) {
+        std::free(row);
+        png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
+        return false;
+    }
+    png_init_io(png, f);
+    png_read_info(png, info);
+    const int passes = png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+    const png_uint_32 height = png_get_image_height(png, info);
+    row = static_cast<png_bytep>(std::malloc(png_get_rowbytes(png, info)));
+    if (!row) png_error(png, "out of memory for one row");
+    for (int pass = 0; pass < passes; ++pass)
+        for (png_uint_32 y = 0; y < height; ++y) png_read_row(png, row, nullptr);
+    png_read_end(png, nullptr);
+    std::free(row);
+    png_destroy_read_struct(&png, &info, nullptr);
+    return true;
+}
+
+void vetPngData(const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return;  // openInput reports it
+    PngProblem problem;
+    const bool ok = decodePng(f, &problem);
+    std::fclose(f);
+    if (!ok)
+        throw Error(ErrorKind::Input,
+                    path + ": corrupt or truncated PNG: " + oneLine(problem.message));
+}
+
+std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw Error(ErrorKind::Input, path + ": no such file");
+    if (fs::is_directory(path, ec)) throw Error(ErrorKind::Input, path + ": is a directory");
+    const char* format = readerFor(path);
+    if (!format)
+        throw Error(
+            ErrorKind::Input,
+            path + ": not a format envmap reads (OpenEXR, Radiance HDR, PFM, TIFF, PNG, JPEG)");
+    if (std::string(format) == "openexr") vetOpenExrHeader(path);
+    if (std::string(format) == "png") vetPngChunks(path), vetPngData(path);
+    auto in = OIIO::ImageInput::create(format);
+    OIIO::ImageSpec spec;
+    if (!in || !in->open(path, spec)) {
+        const std::string why = in ? in->geterror() : OIIO::geterror();
+        throw Error(ErrorKind::Input, path + ": cannot read image: " + oneLine(why));
+    }
+    return in;
+}
+
+FileInfo infoFromSpec(const OIIO::ImageInput& in, const OIIO::ImageSpec& spec) {
+    FileInfo fi;
+    fi.format = in.format_name();
+    fi.type = fromTypeDesc(spec.format);
+    fi.width = spec.width;
+    fi.height = spec.height;
+    fi.channels = spec.nchannels;
+    fi.tiled = spec.tile_width > 0;
+    return fi;
+}
+
+// A temporary in progress: its name and its slot in the caller's registry (if any).
+struct Temp {
+    std::string path;
+    TemporaryFiles* registry = nullptr;
+    int slot = -1;
+    void untrack() {
+        if (registry) registry->remove(slot);
+        slot = -1;
+    }
+    void discard() {
+        std::error_code e;
+        fs::remove(path, e);
+        untrack();
+    }
+};
+
+// Reserves the temporary name of `path`, first removing stale ones of it (left by a
+// killed process of this host) and saying so through options.notice.
+Temp beginTemp(const std::string& path, const WriteOptions& opt) {
+    for (const std::string& stale : removeStaleTemporaries(path))
+        if (opt.notice)
+            opt.notice(stale + ": removed a temporary left by a process that no longer exists");
+    Temp t;
+    t.path = reserveTemporaryName(path);
+    t.registry = opt.temporaries;
+    if (t.registry) t.slot = t.registry->add(t.path);
+    return t;
+}
+
+// Portable float map (PFM): OpenImageIO 2.4 reads PFM but its PNM writer only writes
+// integer PNM, so envmap writes PFM itself: "PF" (RGB) or "Pf" (grey), the size, a negative
+// scale for little-endian, then float rows bottom to top.
+void writePfm(Temp& tmp, const std::string& path, const Image& img, int nc) {
+    std::FILE* f = std::fopen(tmp.path.c_str(), "wb");
+    auto fail = [&](const std::string& why) {
+        if (f) std::fclose(f);
+        tmp.discard();
+        throw Error(ErrorKind::Output, path + ": " + why);
+    };
+    if (!f) fail(std::string("cannot write: ") + std::strerror(errno));
+    const bool little = [] {
+        const uint16_t one = 1;
+        return *reinterpret_cast<const uint8_t*>(&one) == 1;
+    }();
+    std::fprintf(f, "%s\n%d %d\n%s\n", nc == 3 ? "PF" : "Pf", img.width, img.height,
+                 little ? "-1.0" : "1.0");
+    std::vector<float> row(static_cast<size_t>(img.width) * nc);
+    for (int j = img.height - 1; j >= 0; --j) {
+        for (int i = 0; i < img.width; ++i)
+            for (int c = 0; c < nc; ++c) row[size_t(i) * nc + c] = img.at(i, j)[c];
+        if (std::fwrite(row.data(), sizeof(float), row.size(), f) != row.size())
+            fail(std::string("write failed: ") + std::strerror(errno));
+    }
+    if (std::fclose(f) != 0) {
+        f = nullptr;
+        fail(std::string("write failed: ") + std::strerror(errno));
+    }
+}
+
+// Writes one file to a temporary name; returns that name (not yet renamed).
+Temp writeTemp(const std::string& path, const Image& img, const WriteOptions& opt) {
+    const std::string ext = lowerExt(path);
+    const fs::path dir = fs::path(path).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !fs::is_directory(dir, ec))
+        throw Error(ErrorKind::Output, path + ": folder " + dir.string() + " does not exist");
+    if (!opt.overwrite && fs::exists(path, ec))
+        throw Error(ErrorKind::Output, path + ": exists", Remedy::Overwrite);
+
+    // Formats that cannot hold every channel take the first ones that fit.
+    int nc = img.channels;
+    if (ext == ".hdr" || ext == ".rgbe" || ext == ".pfm") nc = img.channels >= 3 ? 3 : 1;
+    if (ext == ".jpg" || ext == ".jpeg") nc = img.channels >= 3 ? 3 : 1;
+    if ((ext == ".png") && nc > 4) nc = 4;
+    const PixelType type = resolveOutputType(path, img, opt);
+
+    if (ext == ".pfm") {
+        Temp tmp = beginTemp(path, opt);
+        writePfm(tmp, path, img, nc);
+        return tmp;
+    }
+    auto out = OIIO::ImageOutput::create(path);
+    if (!out)
+        throw Error(ErrorKind::Output,
+                    path + ": no writer for this file type: " + oneLine(OIIO::geterror()));
+    OIIO::ImageSpec spec(img.width, img.height, nc, toTypeDesc(type));
+    spec.channelnames.assign(img.channelNames.begin(), img.channelNames.begin() + nc);
+    spec.alpha_channel = -1;
+    for (int c = 0; c < nc; ++c)
+        if (spec.channelnames[c] == "A") spec.alpha_channel = c;
+    for (const auto& [k, v] : img.metadata) {
+        if (!carried(k)) continue;
+        if (k == "oiio:sampleborder")
+            spec.attribute(k, std::atoi(v.c_str()));
+        else
+            spec.attribute(k, v);
+    }
+    // Straight (not premultiplied) colour in the buffer: OpenImageIO must not divide again.
+    if (img.metadata.count("oiio:UnassociatedAlpha")) spec.attribute("oiio:UnassociatedAlpha", 1);
+    if (!opt.compression.empty()) spec.attribute("compression", opt.compression);
+    Temp tmp = beginTemp(path, opt);
+    auto fail = [&](const std::string& why) {
+        out.reset();
+        tmp.discard();
+        throw Error(ErrorKind::Output, path + ": " + oneLine(why));
+    };
+    if (!out->open(tmp.path, spec)) fail("cannot write: " + out->geterror());
+    bool ok;
+    if (nc == img.channels) {
+        ok = out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data());
+    } else {
+        ok = out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data(),
+                              img.channels * sizeof(float));
+    }
+    if (!ok) fail("write failed: " + out->geterror());
+    if (!out->close()) fail("write failed: " + out->geterror());
+    return tmp;
+}
+
+void commit(Temp& tmp, const std::string& path) {
+    std::error_code ec;
+    fs::rename(tmp.path, path, ec);
+    if (ec) {
+        tmp.discard();
+        throw Error(ErrorKind::Output,
+                    path + ": cannot rename the finished file into place: " + ec.message());
+    }
+    tmp.untrack();
+}
+
+}  // namespace
+
+FileInfo readFileInfo(const std::string& path) {
+    auto in = openInput(path);
+    FileInfo fi = infoFromSpec(*in, in->spec());
+    int levels = 1;
+    while (in->seek_subimage(0, levels)) ++levels;
+    fi.mipLevels = levels;
+    return fi;
+}
+
+std::string readAttribute(const std::string& path, const std::string& name) {
+    auto in = openInput(path);
+    return in->spec().get_string_attribute(name);
+}
+
+Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info) {
+    auto in = openInput(path);
+    const OIIO::ImageSpec spec = in->spec();
+    const size_t budget = opt.maxBytes ? opt.maxBytes : defaultMemoryBudget();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+        throw Error(ErrorKind::Input, path + ": empty image (" + std::to_string(spec.width) + "x" +
+                                          std::to_string(spec.height) + ", " +
+                                          std::to_string(spec.nchannels) + " channels)");
+    if (spec.nchannels > 64)
+        throw Error(ErrorKind::Input, path + ": " + std::to_string(spec.nchannels) +
+                                          " channels (at most 64 supported)");
+    if (opt.checkSize) opt.checkSize(spec.width, spec.height);
+    const double bytes = double(spec.width) * spec.height * spec.nchannels * sizeof(float);
+    if (bytes > double(budget))
+        throw Error(ErrorKind::Input,
+                    path + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                        "x" + std::to_string(spec.nchannels) + " needs " +
+                        std::to_string(static_cast<long long>(bytes / (1 << 20))) +
+                        " MiB as float, over the memory budget of " + std::to_string(budget >> 20) +
+                        " MiB",
+                    Remedy::MemoryBudget);
+    // The decoder allocates a whole tile at a time: a forged tile size (a 64x64 image with
+    // 69094x4616 tiles, found by fuzzing) would make it allocate gigabytes.
+    if (spec.tile_width > 0) {
+        const double tileBytes = double(spec.tile_width) * std::max(1, spec.tile_height) *
+                                 std::max(1, spec.tile_depth) * spec.nchannels * sizeof(float);
+        if (tileBytes > std::max(bytes, double(64 << 20)))
+            throw Error(ErrorKind::Input,
+                        path + ": corrupt header: " + std::to_string(spec.tile_width) + "x" +
+                            std::to_string(spec.tile_height) + " tiles for a " +
+                            std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                            " image");
+    }
+    Image img(spec.width, spec.height, spec.nchannels);
+    for (int c = 0; c < spec.nchannels && c < static_cast<int>(spec.channelnames.size()); ++c)
+        if (!spec.channelnames[c].empty()) img.channelNames[c] = spec.channelnames[c];
+    for (const auto& p : spec.extra_attribs) {
+        const std::string name = p.name().string();
+        if (carried(name)) img.metadata[name] = p.get_string();
+    }
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
+        throw Error(ErrorKind::Input, path + ": corrupt or truncated: " + oneLine(in->geterror()));
+    if (info) *info = infoFromSpec(*in, spec);
+    return img;
+}
+
+PixelType resolveOutputType(const std::string& path, const Image& img, const WriteOptions& opt) {
+    const std::string ext = lowerExt(path);
+    if (ext == ".hdr" || ext == ".rgbe" || ext == ".pfm") return PixelType::Float;
+    if (ext == ".jpg" || ext == ".jpeg") return PixelType::UInt8;
+    if (opt.type != PixelType::Auto) return opt.type;
+    if (ext == ".png") return PixelType::UInt8;
+    if (ext == ".exr") {
+        if (opt.sourceType == PixelType::Float) return PixelType::Float;
+        // Half tops out at 65504: keep float when a value (a bright sun) would overflow.
+        for (float v : img.pixels)
+            if (std::abs(v) > 65504.0f) return PixelType::Float;
+        return PixelType::Half;
+    }
+    return PixelType::Float;
+}
+
+void writeImage(const std::string& path, const Image& img, const WriteOptions& opt) {
+    Temp tmp = writeTemp(path, img, opt);
+    commit(tmp, path);
+}
+
+void writeTextFile(const std::string& path, const std::string& content, const WriteOptions& opt) {
+    std::error_code ec;
+    if (!opt.overwrite && fs::exists(path, ec))
+        throw Error(ErrorKind::Output, path + ": exists", Remedy::Overwrite);
+    Temp tmp = beginTemp(path, opt);
+    FILE* f = std::fopen(tmp.path.c_str(), "wb");
+    const bool ok = f && std::fwrite(content.data(), 1, content.size(), f) == content.size();
+    if (f && std::fclose(f) != 0 && ok) {
+        tmp.discard();
+        throw Error(ErrorKind::Output, path + ": write failed: " + std::strerror(errno));
+    }
+    if (!ok) {
+        const std::string why = std::strerror(errno);
+        tmp.discard();
+        throw Error(ErrorKind::Output, path + ": cannot write: " + why);
+    }
+    commit(tmp, path);
+}
+
+bool isFacePattern(const std::string& p) {
+    return p.find("{face}") != std::string::npos;
+}
+bool isHalfPattern(const std::string& p) {
+    return p.find("{half}") != std::string::npos;
+}
+
+std::vector<std::string> patternFiles(const std::string& p) {
+    if (isFacePattern(p)) {
+        std::vector<std::string> v;
+        for (int f = 0; f < 6; ++f) v.push_back(expandPattern(p, "face", faceFileName(f)));
+        return v;
+    }
+    if (isHalfPattern(p)) return {expandPattern(p, "half", "front"), expandPattern(p, "half", "back")};
+    return {p};
+}
+
+const char* faceFileName(int f) {
+    static const char* names[6] = {"px", "nx", "py", "ny", "pz", "nz"};
+    return f >= 0 && f < 6 ? names[f] : "?";
+}
+
+std::string expandPattern(const std::string& pattern, const std::string& token,
+                          const std::string& value) {
+    std::string out = pattern;
+    const std::string t = "{" + token + "}";
+    for (size_t pos; (pos = out.find(t)) != std::string::npos;) out.replace(pos, t.size(), value);
+    return out;
+}
+
+namespace {
+std::string findFaceFile(const std::string& pattern, int f) {
+    static const char* alts[6][6] = {
+        {"px", "posx", "+x", "PX", "POSX", "+X"}, {"nx", "negx", "-x", "NX", "NEGX", "-X"},
+        {"py", "posy", "+y", "PY", "POSY", "+Y"}, {"ny", "negy", "-y", "NY", "NEGY", "-Y"},
+        {"pz", "posz", "+z", "PZ", "POSZ", "+Z"}, {"nz", "negz", "-z", "NZ", "NEGZ", "-Z"}};
+    std::error_code ec;
+    for (const char* a : alts[f]) {
+        std::string p = expandPattern(pattern, "face", a);
+        if (fs::exists(p, ec)) return p;
+    }
+    throw Error(ErrorKind::Input, expandPattern(pattern, "face", faceFileName(f)) +
+                                      ": no such file (also tried posx.. and +x.. face names)");
+}
+
+// Reads several files of one size into side-by-side cells of one image.
+Image readSideBySide(const std::vector<std::string>& files, const ReadOptions& opt,
+                     FileInfo* info) {
+    Image out;
+    for (size_t k = 0; k < files.size(); ++k) {
+        FileInfo fi;
+        Image part = readImage(files[k], opt, &fi);
+        if (k == 0) {
+            if (part.width != part.height)
+                throw Error(ErrorKind::Input, files[k] + ": " + std::to_string(part.width) + "x" +
+                                                  std::to_string(part.height) + " is not square");
+            out = Image(part.width * static_cast<int>(files.size()), part.height, part.channels,
+                        part.channelNames);
+            out.metadata = part.metadata;
+            if (info) *info = fi;
+        } else if (part.width != out.height || part.height != out.height ||
+                   part.channels != out.channels) {
+            throw Error(ErrorKind::Input, files[k] + ": " + std::to_string(part.width) + "x" +
+                                              std::to_string(part.height) + "x" +
+                                              std::to_string(part.channels) + " does not match " +
+                                              files[0]);
+        }
+        for (int j = 0; j < part.height; ++j)
+            std::copy(part.at(0, j), part.at(0, j) + size_t(part.width) * part.channels,
+                      out.at(static_cast<int>(k) * part.width, j));
+    }
+    return out;
+}
+
+void writeSideBySide(const std::vector<std::string>& files, const Image& img,
+                     const WriteOptions& opt) {
+    const int n = img.width / static_cast<int>(files.size());
+    // Files are encoded in parallel (EXR compression dominates writing), and renamed into
+    // place only when all of them are complete.
+    std::vector<Temp> temps(files.size());
+    try {
+        parallelFor(static_cast<int>(files.size()), 0, [&](int k) {
+            Image part = Image::uninitialized(n, img.height, img.channels, img.channelNames);
+            part.metadata = img.metadata;
+            for (int j = 0; j < img.height; ++j)
+                std::copy(img.at(k * n, j), img.at(k * n, j) + size_t(n) * img.channels,
+                          part.at(0, j));
+            temps[k] = writeTemp(files[k], part, opt);
+        });
+    } catch (...) {
+        for (Temp& t : temps)
+            if (!t.path.empty()) t.discard();
+        throw;
+    }
+    for (size_t k = 0; k < files.size(); ++k) commit(temps[k], files[k]);
+}
+}  // namespace
+
+Image readCubeFaces(const std::string& pattern, const ReadOptions& opt, FileInfo* info) {
+    std::vector<std::string> files;
+    for (int f = 0; f < 6; ++f) files.push_back(findFaceFile(pattern, f));
+    return readSideBySide(files, opt, info);
+}
+
+void writeCubeFaces(const std::string& pattern, const Image& hstrip, const WriteOptions& opt) {
+    std::vector<std::string> files;
+    for (int f = 0; f < 6; ++f) files.push_back(expandPattern(pattern, "face", faceFileName(f)));
+    writeSideBySide(files, hstrip, opt);
+}
+
+Image readParaboloidHalves(const std::string& pattern, const ReadOptions& opt, FileInfo* info) {
+    return readSideBySide(
+        {expandPattern(pattern, "half", "front"), expandPattern(pattern, "half", "back")}, opt,
+        info);
+}
+
+void writeParaboloidHalves(const std::string& pattern, const Image& img, const WriteOptions& opt) {
+    writeSideBySide(
+        {expandPattern(pattern, "half", "front"), expandPattern(pattern, "half", "back")}, img,
+        opt);
+}
+
+}  // namespace envmap

@@ -1,0 +1,118 @@
+#include <envmap/core/error.h>
+#include <envmap/io/temporary_files.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <random>
+
+namespace fs = std::filesystem;
+namespace envmap {
+
+namespace {
+
+constexpr const char* kMarker = ".envmap-tmp-";
+
+std::string hostName() {
+    char buf[256] = {};
+    if (::gethostname(buf, sizeof buf - 1) != 0 || !buf[0]) return "localhost";
+    std::string h(buf);
+    for (char& c : h)
+        if (c == '/' || c == '.') c = '_';  // one path component; '.' would confuse parsing
+    return h;
+}
+
+// ".NAME.envmap-tmp-" for `path`.
+std::string prefixFor(const fs::path& p) {
+    return "." + p.filename().string() + kMarker;
+}
+
+}  // namespace
+
+int TemporaryFiles::add(const std::string& p) noexcept {
+    if (p.size() >= kMaxPath) return -1;
+    for (int k = 0; k < kCapacity; ++k) {
+        bool expected = false;
+        if (!claimed_[k].compare_exchange_strong(expected, true)) continue;
+        std::memcpy(paths_[k], p.c_str(), p.size() + 1);
+        ready_[k].store(true);
+        return k;
+    }
+    return -1;
+}
+
+void TemporaryFiles::remove(int k) noexcept {
+    if (k < 0 || k >= kCapacity) return;
+    ready_[k].store(false);
+    claimed_[k].store(false);
+}
+
+void TemporaryFiles::removeAll() noexcept {
+    for (int k = 0; k < kCapacity; ++k)
+        if (ready_[k].load()) ::unlink(paths_[k]);
+}
+
+bool isTemporaryName(const std::string& name) {
+    return name.size() > 1 && name[0] == '.' && name.find(kMarker) != std::string::npos;
+}
+
+std::string reserveTemporaryName(const std::string& path) {
+    const fs::path p(path);
+    const std::string stem = prefixFor(p) + hostName() + "-" + std::to_string(::getpid()) + "-";
+    std::random_device rd;
+    for (int attempt = 0; attempt < 16; ++attempt) {
+        char hex[9];
+        std::snprintf(hex, sizeof hex, "%08x", static_cast<unsigned>(rd()));
+        const std::string tmp = (p.parent_path() / (stem + hex + p.extension().string())).string();
+        const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+        if (fd >= 0) {
+            ::close(fd);
+            return tmp;
+        }
+        if (errno != EEXIST)
+            throw Error(ErrorKind::Output, path + ": cannot write: " + std::strerror(errno));
+    }
+    throw Error(ErrorKind::Output, path + ": cannot reserve a temporary name");
+}
+
+std::vector<std::string> removeStaleTemporaries(const std::string& path) {
+    std::vector<std::string> removed;
+    const fs::path p(path);
+    const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+    const std::string prefix = prefixFor(p) + hostName() + "-";
+    const std::string ext = p.extension().string();
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.compare(0, prefix.size(), prefix) != 0) continue;
+        if (name.size() < prefix.size() + ext.size() ||
+            name.compare(name.size() - ext.size(), ext.size(), ext) != 0)
+            continue;
+        // PID-XXXXXXXX between the prefix and the extension.
+        const std::string rest =
+            name.substr(prefix.size(), name.size() - prefix.size() - ext.size());
+        const size_t dash = rest.find('-');
+        if (dash == std::string::npos || dash == 0 || rest.size() != dash + 9) continue;
+        long pid = 0;
+        try {
+            size_t used = 0;
+            pid = std::stol(rest.substr(0, dash), &used);
+            if (used != dash) continue;
+        } catch (...) {
+            continue;
+        }
+        if (pid <= 0 || pid == ::getpid()) continue;
+        // kill(pid, 0) fails with ESRCH only when no such process exists (EPERM: it exists
+        // but is someone else's). A recycled PID keeps a stale file: harmless, and rare.
+        if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+        std::error_code rm;
+        if (fs::remove(it->path(), rm)) removed.push_back(it->path().string());
+    }
+    return removed;
+}
+
+}  // namespace envmap

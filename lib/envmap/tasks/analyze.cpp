@@ -1,0 +1,85 @@
+// The `envmap analyze` task: what to analyze, which pictures and report to write.
+#include <envmap/analysis/analysis.h>
+#include <envmap/tasks/pipeline.h>
+#include <envmap/tasks/analyze.h>
+#include <envmap/core/error.h>
+#include <envmap/analysis/heatmap.h>
+#include <envmap/io/image_io.h>
+#include <envmap/analysis/report.h>
+
+#include <filesystem>
+
+namespace envmap {
+namespace {
+
+void writeHeatmap(const std::string& path, const Image& values, const std::string& title,
+                  const WriteOptions& write) {
+    HeatmapOptions ho;
+    ho.title = title;
+    envmap::writeHeatmap(path, values, ho, write);
+}
+
+std::string title(Quantity q, const LayoutSpec& s) {
+    const std::string unit = quantityUnit(q);
+    return s.describe() + ": " + quantityName(q) + (unit.empty() ? "" : " (" + unit + ")");
+}
+
+}  // namespace
+
+AnalyzeResult analyze(const AnalyzeOptions& o) {
+    AnalyzeResult r;
+    if (!o.reportDir.empty()) {
+        ReportOptions ro;
+        ro.layouts = o.reportLayouts;
+        ro.texelBudget = o.reportTexels;
+        ro.threads = o.threads;
+        ro.write = o.write;
+        writeReport(o.reportDir, ro);
+        r.written.push_back(o.reportDir + "/index.html");
+    }
+    if (o.subject.empty()) {
+        if (o.reportDir.empty())
+            throw Error(ErrorKind::Usage, "analyze needs a subject (a layout name or a file) or a report folder");
+        return r;
+    }
+    LayoutSpec spec;
+    if (auto kind = parseLayoutName(o.subject)) {
+        if (o.size <= 0)
+            throw Error(ErrorKind::Usage, std::string("analyze ") + o.subject + " needs a size");
+        spec = LayoutSpec::withSize(*kind, o.size, o.convention, o.arrangement);
+    } else {
+        std::error_code ec;
+        if (!std::filesystem::exists(o.subject, ec) && !isFacePattern(o.subject) &&
+            !isHalfPattern(o.subject)) {
+            std::string names;
+            for (LayoutKind k : allLayoutKinds())
+                names += (names.empty() ? "" : ", ") + std::string(layoutName(k));
+            throw Error(ErrorKind::Usage,
+                        o.subject + ": neither a layout (" + names + ") nor an existing file");
+        }
+        Detection det;
+        FileInfo info;
+        readEnvironment(o.subject, o.hints, 0, &det, &info);
+        spec = det.spec;
+    }
+    auto L = makeLayout(spec);
+    r.analysis = analyzeLayout(*L, o.threads);
+    if (o.match) {
+        const int n = matchingLayoutSize(*o.match, *r.analysis, o.matchBy, o.convention,
+                                         o.arrangement, o.threads);
+        r.matched = LayoutSpec::withSize(*o.match, n, o.convention, o.arrangement);
+    }
+    if (!o.heatmap.empty()) {
+        writeHeatmap(o.heatmap, quantityImage(*L, o.quantity, o.threads), title(o.quantity, spec),
+                     o.write);
+        r.written.push_back(o.heatmap);
+    }
+    if (!o.heatmapSphere.empty()) {
+        writeHeatmap(o.heatmapSphere, quantityOnSphere(*L, o.quantity, o.sphereWidth, o.threads),
+                     title(o.quantity, spec) + " on a lat-long grid", o.write);
+        r.written.push_back(o.heatmapSphere);
+    }
+    return r;
+}
+
+}  // namespace envmap

@@ -1,0 +1,77 @@
+// Batch conversion for asset pipelines: a JSON manifest of jobs (schema in docs/batch.md),
+// validated before any work starts, run in parallel within a core and memory budget,
+// incrementally (a job whose outputs are newer than its input and carry the same options
+// hash is skipped), with failures isolated per job, and sharded across machines by a
+// stable hash of each job's output path.
+#pragma once
+
+#include <envmap/core/error.h>
+#include <envmap/tasks/convert.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace envmap {
+
+// One conversion of the manifest, after defaults, glob expansion and path templates.
+struct BatchJob {
+    int manifestIndex = 0;             // position in "jobs" (0-based)
+    std::string input;                 // one file (or a {face} / {half} pattern)
+    std::string output;                // expanded template (may still hold {face} / {half})
+    std::vector<std::string> outputs;  // the files the job makes
+    ConvertOptions convert;
+    std::string optionsHash;    // of everything that determines the outputs' pixels
+    size_t estimatedBytes = 0;  // decoded input + output, for the memory budget
+};
+
+// The shard (0..count-1) a job belongs to: FNV-1a of its output path, modulo count.
+int shardOf(const BatchJob& job, int count);
+
+struct BatchOptions {
+    int jobs = 1;           // jobs at once; threads per job = cores / jobs unless set
+    size_t maxMemory = 0;   // budget for all running jobs (0: half the RAM)
+    bool force = false;     // redo jobs that are up to date
+    bool dryRun = false;    // decide, but do not run
+    bool failFast = false;  // start no job after one has failed
+    int shardIndex = 0, shardCount = 1;
+    // Where the jobs register their temporaries (temporary_files.h); null: nowhere.
+    TemporaryFiles* temporaries = nullptr;
+    // How a failed job's Error becomes JobResult::error (default: what()), so that a front
+    // end can name its remedy in its own words.
+    std::function<std::string(const Error&)> describeError;
+    // Called (serialized) when a job starts or ends.
+    std::function<void(int done, int total, int running, const std::string& current)> progress;
+};
+
+enum class JobStatus { Done, Skipped, Failed, WouldRun, NotRun };
+const char* jobStatusName(JobStatus s);  // done skipped failed would-run not-run
+
+struct JobResult {
+    int manifestIndex = 0;
+    std::string input;
+    std::vector<std::string> outputs;
+    JobStatus status = JobStatus::NotRun;
+    std::string reason;  // why skipped / run ("up to date", "options changed", ...)
+    std::string error;
+    std::vector<std::string> notices;  // not errors: e.g. a stale temporary removed
+    double seconds = 0;
+    double relativeFluxDifference = 0;
+};
+
+struct BatchResult {
+    std::vector<JobResult> jobs;  // this shard's jobs, in manifest order
+    int done = 0, skipped = 0, failed = 0, notRun = 0;
+    double seconds = 0;
+};
+
+BatchResult runBatch(const std::vector<BatchJob>& jobs, const BatchOptions& options);
+
+std::string toJson(const BatchResult& r);
+
+// K of --shard K/N from the scheduler's environment: SLURM_ARRAY_TASK_ID (minus
+// SLURM_ARRAY_TASK_MIN when set) or JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs);
+// -1 when neither is set.
+int shardIndexFromEnvironment();
+
+}  // namespace envmap

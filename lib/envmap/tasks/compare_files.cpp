@@ -1,0 +1,45 @@
+#include <envmap/tasks/compare_files.h>
+#include <envmap/tasks/convert.h>
+
+namespace envmap {
+
+namespace {
+
+Image readLinear(const std::string& path, const LayoutHints& hints, Detection* det) {
+    FileInfo info;
+    return readLinearEnvironment(path, hints, 0, "", "", det, &info);
+}
+
+void writeDifference(const Comparison& c, const DifferenceOutput& d, int threads) {
+    if (d.path.empty()) return;
+    Image diff = differenceLatLong(c, d.width, threads);
+    tagLayout(diff, LayoutSpec::withSize(LayoutKind::LatLong, d.width / 2));
+    WriteOptions wo = d.write;
+    wo.type = PixelType::Float;
+    writeImage(d.path, diff, wo);
+}
+
+}  // namespace
+
+Comparison compareFiles(const CompareFilesOptions& o) {
+    Detection da, db;
+    const Image a = readLinear(o.a, o.hintsA, &da);
+    const Image b = readLinear(o.b, o.hintsB, &db);
+    auto la = makeLayout(da.spec), lb = makeLayout(db.spec);
+    Comparison c = compareMaps(a, *la, b, *lb, o.compare);
+    writeDifference(c, o.difference, o.compare.threads);
+    return c;
+}
+
+Comparison roundTripFile(const RoundTripOptions& o) {
+    Detection d;
+    const Image img = readLinear(o.input, o.hints, &d);
+    auto L = makeLayout(d.spec);
+    const int size = o.size > 0 ? o.size : matchingSize(*L, o.via);
+    Comparison c = roundTrip(
+        img, *L, LayoutSpec::withSize(o.via, size, o.convention, o.arrangement), o.compare);
+    writeDifference(c, o.difference, o.compare.threads);
+    return c;
+}
+
+}  // namespace envmap

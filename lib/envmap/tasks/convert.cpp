@@ -1,0 +1,78 @@
+#include <envmap/core/error.h>
+#include <envmap/core/stopwatch.h>
+#include <envmap/tasks/convert.h>
+
+#include <chrono>
+#include <cmath>
+
+namespace envmap {
+
+namespace {
+
+// Angular size of a texel at the layout's centre direction (+Z in its frame).
+double centreTexelAngle(const Layout& L) {
+    const Vec2 p = L.position({0, 0, 1});
+    return std::sqrt(L.areaElement(p));
+}
+
+}  // namespace
+
+int matchingSize(const Layout& from, LayoutKind to) {
+    const int ref = 1024;
+    auto probe = makeLayout(LayoutSpec::withSize(to, ref));
+    const double k = centreTexelAngle(*probe) * ref;  // angle ~ k / size
+    return std::max(1, static_cast<int>(std::lround(k / centreTexelAngle(from))));
+}
+
+ConvertReport convertFile(const ConvertOptions& o) {
+    ConvertReport rep;
+    auto t0 = std::chrono::steady_clock::now();
+    if (o.size < 0) throw Error(ErrorKind::Usage, "the output size must be positive");
+
+    const auto outputs = outputFiles(o.output, o.to);
+    checkOutputPaths(outputs, o.input, o.write.overwrite);
+
+    PreparedSource src = prepareSource(o);
+    rep.secondsRead = detail::secondsSince(t0);
+    rep.source = src.detection;
+    rep.inputInfo = src.info;
+    rep.nonFinite = src.nonFinite;
+    auto from = makeLayout(src.spec);
+
+    LayoutSpec ts;
+    ts.kind = o.to;
+    ts.arrangement = o.toArrangement.value_or(
+        o.toConvention == Convention::OpenEXR ? CubeArrangement::OpenEXR : CubeArrangement::HCross);
+    if (o.to == LayoutKind::Cube && isFacePattern(o.output))
+        ts.arrangement = CubeArrangement::HStrip;
+    ts.convention = o.toConvention.value_or(
+        o.to == LayoutKind::Cube ? defaultConvention(ts.arrangement) : Convention::GL);
+    const int size = o.size > 0 ? o.size : matchingSize(*from, o.to);
+    {
+        LayoutSpec sized = LayoutSpec::withSize(ts.kind, size, ts.convention, ts.arrangement);
+        ts.width = sized.width;
+        ts.height = sized.height;
+    }
+    checkImageBudget(ts.width, ts.height, src.image.channels, o.maxBytes);
+    auto to = makeLayout(ts);
+    rep.target = ts;
+
+    auto t1 = std::chrono::steady_clock::now();
+    ResampleResult r = resample(src.image, *from, *to, o.resample);
+    rep.secondsResample = detail::secondsSince(t1);
+    src.image = Image();  // release the input before encoding and writing
+    rep.fluxIn = r.fluxIn;
+    rep.fluxOut = r.fluxOut;
+    rep.relativeFluxDifference = r.relativeFluxDifference;
+
+    Image& out = r.image;
+    tagLayout(out, ts);
+    for (const auto& [k, v] : o.metadata) out.metadata[k] = v;
+    auto t2 = std::chrono::steady_clock::now();
+    rep.outputType = writeOutput(out, o, src.info.type, src.integerFile(), o.toneMap, o.to);
+    rep.secondsWrite = detail::secondsSince(t2);
+    rep.outputs = outputs;
+    return rep;
+}
+
+}  // namespace envmap

@@ -1,0 +1,97 @@
+#include <envmap/tasks/pipeline.h>
+#include <envmap/core/flux.h>
+#include <envmap/tasks/info.h>
+
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace envmap {
+
+FileReport describeFile(const std::string& path, const LayoutHints& hints, size_t maxBytes) {
+    FileReport r;
+    r.path = path;
+    Image img = readEnvironment(path, hints, maxBytes, &r.layout, &r.file);
+    r.metadata = img.metadata;
+    auto layout = makeLayout(r.layout.spec);
+    const auto flux = computeFlux(img, *layout);
+    for (int c = 0; c < img.channels; ++c) {
+        ChannelStats s;
+        s.name = img.channelNames[c];
+        s.min = std::numeric_limits<double>::infinity();
+        s.max = -s.min;
+        double sum = 0;
+        size_t n = 0;
+        for (size_t k = c; k < img.pixels.size(); k += img.channels) {
+            const float v = img.pixels[k];
+            if (std::isnan(v)) {
+                ++s.nan;
+                continue;
+            }
+            if (std::isinf(v)) {
+                ++s.inf;
+                continue;
+            }
+            s.min = std::min(s.min, double(v));
+            s.max = std::max(s.max, double(v));
+            sum += v;
+            ++n;
+        }
+        if (n == 0) s.min = s.max = 0;
+        s.mean = n ? sum / n : 0;
+        s.flux = flux[c];
+        r.channels.push_back(s);
+    }
+    return r;
+}
+
+std::string toJson(const FileReport& r) {
+    nlohmann::ordered_json j;
+    j["path"] = r.path;
+    j["format"] = r.file.format;
+    j["type"] = pixelTypeName(r.file.type);
+    j["width"] = r.file.width;
+    j["height"] = r.file.height;
+    j["layout"] = layoutName(r.layout.spec.kind);
+    j["convention"] = conventionName(r.layout.spec.convention);
+    if (r.layout.spec.kind == LayoutKind::Cube)
+        j["arrangement"] = arrangementName(r.layout.spec.arrangement);
+    j["size"] = r.layout.spec.size();
+    j["detected_by"] = r.layout.reason;
+    j["channels"] = nlohmann::ordered_json::array();
+    size_t nan = 0, inf = 0;
+    for (const auto& c : r.channels) {
+        j["channels"].push_back({{"name", c.name},
+                                 {"min", c.min},
+                                 {"max", c.max},
+                                 {"mean", c.mean},
+                                 {"nan", c.nan},
+                                 {"inf", c.inf},
+                                 {"flux", c.flux}});
+        nan += c.nan, inf += c.inf;
+    }
+    j["nan"] = nan;
+    j["inf"] = inf;
+    j["metadata"] = r.metadata;
+    return j.dump(2);
+}
+
+std::string toText(const FileReport& r) {
+    std::ostringstream os;
+    os << r.path << "\n";
+    os << "  layout    " << r.layout.spec.describe() << "  [" << r.layout.reason << "]\n";
+    os << "  image     " << r.file.width << "x" << r.file.height << ", " << r.channels.size()
+       << " channels, " << pixelTypeName(r.file.type) << " " << r.file.format << "\n";
+    size_t nan = 0, inf = 0;
+    for (const auto& c : r.channels) {
+        os << "  " << c.name << std::string(c.name.size() < 9 ? 9 - c.name.size() : 1, ' ')
+           << "min " << c.min << "  max " << c.max << "  mean " << c.mean << "  flux " << c.flux
+           << " (sr-weighted)\n";
+        nan += c.nan, inf += c.inf;
+    }
+    os << "  non-finite " << nan << " NaN, " << inf << " Inf\n";
+    return os.str();
+}
+
+}  // namespace envmap

@@ -1,0 +1,32 @@
+// What `envmap info` reports about an environment-map file.
+#pragma once
+
+#include <envmap/io/detect.h>
+#include <envmap/io/image_io.h>
+
+#include <string>
+#include <vector>
+
+namespace envmap {
+
+struct ChannelStats {
+    std::string name;
+    double min = 0, max = 0, mean = 0;  // over finite values
+    size_t nan = 0, inf = 0;
+    double flux = 0;  // sum L * Omega over finite texels, steradian-weighted
+};
+
+struct FileReport {
+    std::string path;
+    FileInfo file;
+    Detection layout;
+    std::vector<ChannelStats> channels;
+    std::map<std::string, std::string> metadata;
+};
+
+FileReport describeFile(const std::string& path, const LayoutHints& hints = {},
+                        size_t maxBytes = 0);
+std::string toJson(const FileReport& r);
+std::string toText(const FileReport& r);
+
+}  // namespace envmap

@@ -1,0 +1,145 @@
+#include <envmap/core/error.h>
+#include <envmap/core/parallel.h>
+#include <envmap/io/colour.h>
+#include <envmap/tasks/pipeline.h>
+
+#include <filesystem>
+
+namespace fs = std::filesystem;
+namespace envmap {
+
+namespace {
+bool sameFile(const std::string& a, const std::string& b) {
+    std::error_code ec;
+    return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
+}
+
+}  // namespace
+
+Image readEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes,
+                      Detection* det, FileInfo* info) {
+    ReadOptions ro;
+    ro.maxBytes = maxBytes;
+    Image img;
+    LayoutHints h = hints;
+    if (isFacePattern(path)) {
+        img = readCubeFaces(path, ro, info);
+        h.kind = LayoutKind::Cube;
+        h.arrangement = CubeArrangement::HStrip;
+    } else if (isHalfPattern(path)) {
+        img = readParaboloidHalves(path, ro, info);
+        h.kind = LayoutKind::Paraboloid;
+    } else {
+        ro.checkSize = [&](int w, int hgt) { checkLayoutShape(w, hgt, path, h); };
+        img = readImage(path, ro, info);
+    }
+    *det = detectLayout(img, path, h);
+    return img;
+}
+
+Image readLinearEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes,
+                            const std::string& colourspaceIn, const std::string& ocioConfig,
+                            Detection* det, FileInfo* info) {
+    Image img = readEnvironment(path, hints, maxBytes, det, info);
+    // The working space is the config's scene_linear role.
+    if (!colourspaceIn.empty())
+        convertColourSpace(img, colourspaceIn, "scene_linear", ocioConfig);
+    else if (info->type == PixelType::UInt8 || info->type == PixelType::UInt16)
+        srgbToLinear(img);
+    return img;
+}
+
+PreparedSource prepareSource(const FileOptions& o) {
+    PreparedSource s;
+    // Colour: to scene-linear before any filtering.
+    s.image = readLinearEnvironment(o.input, o.from, o.maxBytes, o.colourspaceIn, o.ocioConfig,
+                                    &s.detection, &s.info);
+    s.nonFinite = handleNonFinite(s.image, o.nan);
+    applyExposure(s.image, o.exposure);
+    s.spec = s.detection.spec;
+    s.spec.orientation = o.rotate;
+    return s;
+}
+
+std::vector<std::string> outputFiles(const std::string& path, LayoutKind kind) {
+    if ((kind == LayoutKind::Cube && isFacePattern(path)) ||
+        (kind == LayoutKind::Paraboloid && isHalfPattern(path)))
+        return patternFiles(path);
+    return {path};
+}
+
+void checkOutputPaths(const std::vector<std::string>& outputs, const std::string& input,
+                      bool overwrite) {
+    for (const auto& out : outputs) {
+        if (sameFile(out, input) || out == input)
+            throw Error(ErrorKind::Usage,
+                        out + ": is the input; envmap never overwrites its input");
+        if (!overwrite && fs::exists(out))
+            throw Error(ErrorKind::Output, out + ": exists", Remedy::Overwrite);
+    }
+}
+
+PixelType encodeOutputColour(Image& out, const std::string& path, const WriteOptions& wo,
+                             const std::string& colourspaceOut, const std::string& ocioConfig,
+                             bool integerInput, std::optional<ToneMap> tone) {
+    const PixelType type = resolveOutputType(path, out, wo);
+    const bool integer = type == PixelType::UInt8 || type == PixelType::UInt16;
+    const ToneMap t = tone.value_or(ToneMap::None);
+    if (t != ToneMap::None) {
+        // Curves apply to colour, not to colour times coverage: unpremultiply first, and
+        // integer files (PNG) then keep the straight alpha as written.
+        const int a = out.alphaChannel();
+        parallelFor(out.height, 0, [&](int j) {
+            for (int i = 0; i < out.width; ++i) {
+                float* p = out.at(i, j);
+                const float al = a >= 0 ? p[a] : 1.0f;
+                if (a >= 0 && al > 0 && al < 1)
+                    for (int k = 0; k < 3; ++k) p[k] /= al;
+                toneMapRgb(t, p);
+                if (a >= 0 && !integer)
+                    for (int k = 0; k < 3; ++k) p[k] *= al;
+            }
+        });
+        if (a >= 0 && integer) out.metadata["oiio:UnassociatedAlpha"] = "1";
+    }
+    if (!colourspaceOut.empty()) {
+        convertColourSpace(out, "scene_linear", colourspaceOut, ocioConfig);
+        out.metadata["oiio:ColorSpace"] = colourspaceOut;
+    } else if (integer) {
+        linearToSrgb(out);
+        out.metadata["oiio:ColorSpace"] = "sRGB";
+    } else if (integerInput) {
+        out.metadata["oiio:ColorSpace"] = "linear";
+    }
+    return type;
+}
+
+void checkImageBudget(int width, int height, int channels, size_t maxBytes) {
+    const double bytes = double(width) * height * channels * sizeof(float);
+    const size_t budget = maxBytes ? maxBytes : defaultMemoryBudget();
+    if (bytes > double(budget))
+        throw Error(ErrorKind::Usage,
+                    "a " + std::to_string(width) + "x" + std::to_string(height) + " image needs " +
+                        std::to_string(static_cast<long long>(bytes / (1 << 20))) +
+                        " MiB, over the memory budget",
+                    Remedy::MemoryBudget);
+}
+
+PixelType writeOutput(Image& out, const FileOptions& o, PixelType sourceType, bool integerInput,
+                      std::optional<ToneMap> toneMap, std::optional<LayoutKind> layout) {
+    const std::vector<std::string> files =
+        layout ? outputFiles(o.output, *layout) : std::vector<std::string>{o.output};
+    WriteOptions wo = o.write;
+    wo.sourceType = sourceType;
+    const PixelType type = encodeOutputColour(out, files[0], wo, o.colourspaceOut, o.ocioConfig,
+                                              integerInput, toneMap);
+    if (files.size() == 6)
+        writeCubeFaces(o.output, out, wo);
+    else if (files.size() == 2)
+        writeParaboloidHalves(o.output, out, wo);
+    else
+        writeImage(o.output, out, wo);
+    return type;
+}
+
+}  // namespace envmap

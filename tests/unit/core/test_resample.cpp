@@ -1,0 +1,305 @@
+// The resampler against exact texel averages of analytic environments, every pair of
+// layouts; aliasing, seams, determinism, HDR range and channels.
+#include <envmap/core/flux.h>
+#include <envmap/analysis/environment.h>
+#include <envmap/core/resample.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+
+#include "test_support.h"
+
+using namespace envmap;
+
+namespace {
+
+// Specs of comparable angular resolution (about 1.4-1.8 degrees per texel).
+std::vector<LayoutSpec> comparableSpecs() {
+    return {
+        LayoutSpec::withSize(LayoutKind::LatLong, 128),
+        LayoutSpec::withSize(LayoutKind::LatLong, 128, Convention::OpenEXR),
+        LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::GL, CubeArrangement::HCross),
+        LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::GL, CubeArrangement::VCross),
+        LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::OpenEXR, CubeArrangement::OpenEXR),
+        LayoutSpec::withSize(LayoutKind::Angular, 256),
+        LayoutSpec::withSize(LayoutKind::MirrorBall, 256),
+        LayoutSpec::withSize(LayoutKind::Paraboloid, 128),
+        LayoutSpec::withSize(LayoutKind::Octahedral, 160),
+        LayoutSpec::withSize(LayoutKind::EqualAreaOctahedral, 128),
+    };
+}
+
+Environment constantEnv() {
+    Environment e;
+    e.smooth = [](Vec3, float* o) { o[0] = 1, o[1] = 2, o[2] = 0.25f; };
+    return e;
+}
+Environment linearEnv() {
+    Environment e;
+    e.smooth = [](Vec3 d, float* o) {
+        o[0] = float(1 + 0.5 * d.x), o[1] = float(1 + 0.5 * d.y), o[2] = float(1 + 0.5 * d.z);
+    };
+    return e;
+}
+// Low-order spherical harmonics (l <= 2): Y20 ~ 3y^2 - 1, Y2-1 ~ xz, Y22 ~ x^2 - z^2.
+Environment shEnv() {
+    Environment e;
+    e.smooth = [](Vec3 d, float* o) {
+        o[0] = float(1 + 0.3 * (3 * d.y * d.y - 1)), o[1] = float(1 + 0.6 * d.x * d.z),
+        o[2] = float(1 + 0.4 * (d.x * d.x - d.z * d.z) + 0.2 * d.y);
+    };
+    return e;
+}
+// von Mises-Fisher lobes, kappa = 20 (about 13 degrees wide), one on a cube corner.
+Environment vmfEnv() {
+    Environment e;
+    const Vec3 m1 = normalize({1, 1, 1}), m2 = normalize({-0.3, -0.2, -1});
+    e.smooth = [=](Vec3 d, float* o) {
+        const double a = std::exp(20 * (dot(d, m1) - 1)), b = std::exp(20 * (dot(d, m2) - 1));
+        o[0] = float(0.1 + a), o[1] = float(0.1 + b), o[2] = float(0.1 + 0.5 * (a + b));
+    };
+    return e;
+}
+Environment sunEnv() {
+    Environment e = constantEnv();
+    e.discs.push_back({normalize({0.3, 0.6, 0.5}), 3.0 * kPi / 180, {500, 400, 300}});
+    return e;
+}
+
+// Solid-angle-weighted relative RMSE of `a` against `ref` over the valid texels.
+double relRmse(const Image& a, const Image& ref, const Layout& L) {
+    double num = 0, den = 0;
+    std::vector<double> om(L.width());
+    for (int j = 0; j < L.height(); ++j) {
+        L.rowSolidAngles(j, om.data());
+        for (int i = 0; i < L.width(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const double e = a.at(i, j)[c] - ref.at(i, j)[c];
+                num += om[i] * e * e;
+                den += om[i] * ref.at(i, j)[c] * ref.at(i, j)[c];
+            }
+    }
+    return std::sqrt(num / den);
+}
+
+struct Case {
+    const char* name;
+    Environment env;
+    double tolerance;      // relative RMSE
+    double fluxTolerance;  // relative
+};
+
+}  // namespace
+
+TEST(Resample, EveryPairOfLayoutsMatchesExactTexelAverages) {
+    // Tolerances sit 2-3x above what this implementation measures (printed below); the
+    // flux bound is the 0.1% the resampler promises for band-limited inputs.
+    std::vector<Case> cases = {
+        {"constant", constantEnv(), 1e-6, 1e-6},
+        {"linear", linearEnv(), 1.5e-3, 1e-3},
+        {"sh2", shEnv(), 1.5e-3, 1e-3},
+        {"vmf", vmfEnv(), 3e-2, 1e-3}};  // worst: mirror-ball source, lobe near its -Z rim
+    const auto specs = comparableSpecs();
+    std::map<std::string, std::vector<Image>> srcImages;
+    for (auto& cs : cases) {
+        double worst = 0, worstFlux = 0;
+        std::string worstPair;
+        for (const LayoutSpec& ss : specs) {
+            auto from = makeLayout(ss);
+            Image src = rasterize(cs.env, *from, 4);
+            for (const LayoutSpec& ds : specs) {
+                auto to = makeLayout(ds);
+                ResampleResult r = resample(src, *from, *to);
+                Image ref = rasterize(cs.env, *to, 4);
+                double e = relRmse(r.image, ref, *to);
+                EXPECT_LT(e, cs.tolerance)
+                    << cs.name << ": " << ss.describe() << " -> " << ds.describe();
+                EXPECT_LT(r.relativeFluxDifference, cs.fluxTolerance)
+                    << cs.name << ": " << ss.describe() << " -> " << ds.describe();
+                if (e > worst) {
+                    worst = e;
+                    worstPair = ss.describe() + " -> " + ds.describe();
+                }
+                worstFlux = std::max(worstFlux, r.relativeFluxDifference);
+            }
+        }
+        std::printf("[resample] %-8s worst rel. RMSE %.2e (%s), worst flux diff %.2e\n", cs.name,
+                    worst, worstPair.c_str(), worstFlux);
+    }
+}
+
+TEST(Resample, SmallSunKeepsItsFlux) {
+    Environment env = sunEnv();
+    const auto exact = environmentFlux(env, 512);
+    for (const LayoutSpec& ss : comparableSpecs()) {
+        auto from = makeLayout(ss);
+        Image src = rasterize(env, *from, 4);
+        auto f = computeFlux(src, *from);
+        EXPECT_NEAR(f[0] / exact[0], 1.0, 1e-3) << "rasterized " << ss.describe();
+        for (LayoutKind k :
+             {LayoutKind::Cube, LayoutKind::LatLong, LayoutKind::EqualAreaOctahedral}) {
+            auto to = makeLayout(LayoutSpec::withSize(k, 48));
+            ResampleResult r = resample(src, *from, *to);
+            EXPECT_LT(r.relativeFluxDifference, 2e-2)
+                << ss.describe() << " -> " << to->spec().describe();
+        }
+    }
+}
+
+namespace {
+// A texel-level checkerboard: the finest detail the source can hold; its area mean is 0.5.
+Image checkerboard(int w, int h) {
+    Image img(w, h, 3);
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i)
+            for (int c = 0; c < 3; ++c) img.at(i, j)[c] = float((i + j) % 2);
+    return img;
+}
+double maxAbsDeviation(const Image& img, const Layout& L, double target) {
+    double worst = 0;
+    for (int j = 0; j < img.height; ++j)
+        for (int i = 0; i < img.width; ++i) {
+            Vec3 d;
+            if (!L.direction({i + 0.5, j + 0.5}, &d)) continue;
+            worst = std::max(worst, std::abs(img.at(i, j)[0] - target));
+        }
+    return worst;
+}
+}  // namespace
+
+TEST(Resample, MinificationDoesNotAlias) {
+    auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 1024));
+    Image src = checkerboard(2048, 1024);
+    for (int factor : {8, 16}) {
+        for (LayoutKind k : {LayoutKind::LatLong, LayoutKind::Cube}) {
+            const int size = k == LayoutKind::LatLong ? 1024 / factor : int(2048 / kPi / factor);
+            auto to = makeLayout(LayoutSpec::withSize(k, size));
+            ResampleOptions area, nearest;
+            nearest.filter = Filter::Nearest;
+            const double ea = maxAbsDeviation(resample(src, *from, *to, area).image, *to, 0.5);
+            const double en = maxAbsDeviation(resample(src, *from, *to, nearest).image, *to, 0.5);
+            std::printf("[alias] %dx to %-28s area filter max |err| %.4f, nearest %.4f\n", factor,
+                        to->spec().describe().c_str(), ea, en);
+            EXPECT_LT(ea, 0.02) << factor << "x";
+            EXPECT_GT(en, 0.4) << "point sampling should alias";
+        }
+    }
+}
+
+TEST(Resample, NoSeamsAtFaceEdgesPolesOrTheLatLongSeam) {
+    // Errors of texels next to a seam must be no larger than elsewhere.
+    Environment env = vmfEnv();
+    auto lat = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 256));
+    Image latImg = rasterize(env, *lat, 4);
+    for (auto arr : {CubeArrangement::HCross, CubeArrangement::VCross, CubeArrangement::HStrip,
+                     CubeArrangement::VStrip, CubeArrangement::Grid3x2, CubeArrangement::OpenEXR}) {
+        auto cube = makeLayout(LayoutSpec::withSize(
+            LayoutKind::Cube, 64,
+            arr == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL, arr));
+        Image c = resample(latImg, *lat, *cube).image;
+        Image ref = rasterize(env, *cube, 4);
+        double seam = 0, inner = 0;
+        for (int j = 0; j < cube->height(); ++j)
+            for (int i = 0; i < cube->width(); ++i) {
+                if (cube->chart({i + 0.5, j + 0.5}) < 0) continue;
+                const int fi = i % 64, fj = j % 64;
+                const bool edge = fi == 0 || fj == 0 || fi == 63 || fj == 63;
+                const double e = std::abs(c.at(i, j)[0] - ref.at(i, j)[0]);
+                (edge ? seam : inner) = std::max(edge ? seam : inner, e);
+            }
+        EXPECT_LE(seam, 1.5 * inner + 1e-4) << arrangementName(arr);
+        // and back to lat-long: the seam column and the pole rows
+        Image back = resample(c, *cube, *lat).image;
+        double seamB = 0, innerB = 0;
+        for (int j = 0; j < lat->height(); ++j)
+            for (int i = 0; i < lat->width(); ++i) {
+                const bool edge =
+                    i == 0 || i == lat->width() - 1 || j == 0 || j == lat->height() - 1;
+                const double e = std::abs(back.at(i, j)[0] - latImg.at(i, j)[0]);
+                (edge ? seamB : innerB) = std::max(edge ? seamB : innerB, e);
+            }
+        EXPECT_LE(seamB, 1.5 * innerB + 1e-4) << arrangementName(arr) << " back to lat-long";
+    }
+}
+
+TEST(Resample, BitIdenticalForAnyThreadCount) {
+    Environment env = sunEnv();
+    auto from = makeLayout(LayoutSpec::withSize(LayoutKind::Angular, 200));
+    Image src = rasterize(env, *from, 2);
+    auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 40));
+    ResampleOptions o1, o2, o3;
+    o1.threads = 1, o2.threads = 2, o3.threads = 5;
+    auto a = resample(src, *from, *to, o1), b = resample(src, *from, *to, o2),
+         c = resample(src, *from, *to, o3);
+    ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());
+    EXPECT_EQ(0, std::memcmp(a.image.pixels.data(), b.image.pixels.data(), a.image.bytes()));
+    EXPECT_EQ(0, std::memcmp(a.image.pixels.data(), c.image.pixels.data(), a.image.bytes()));
+    EXPECT_EQ(a.fluxOut, c.fluxOut);
+}
+
+TEST(Resample, HdrValuesAreNeverClamped) {
+    Environment env;
+    env.smooth = [](Vec3, float* o) { o[0] = 1e6f, o[1] = -5.0f, o[2] = 70000.0f; };
+    auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 32));
+    auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 16));
+    Image out = resample(rasterize(env, *from, 1), *from, *to).image;
+    for (int j = 0; j < out.height; ++j)
+        for (int i = 0; i < out.width; ++i) {
+            if (to->chart({i + 0.5, j + 0.5}) < 0) continue;
+            EXPECT_NEAR(out.at(i, j)[0], 1e6, 1.0);
+            EXPECT_NEAR(out.at(i, j)[1], -5.0, 1e-5);
+            EXPECT_NEAR(out.at(i, j)[2], 70000.0, 0.1);
+        }
+}
+
+TEST(Resample, OutsideTheDiscIsZeroIncludingAlphaAndChannelsArePreserved) {
+    auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 32));
+    Image src(64, 32, 5, {"R", "G", "B", "A", "Z"});
+    for (size_t k = 0; k < src.pixels.size(); ++k) src.pixels[k] = 1.0f + float(k % 5);
+    for (LayoutKind k : {LayoutKind::Angular, LayoutKind::MirrorBall, LayoutKind::Paraboloid}) {
+        auto to = makeLayout(LayoutSpec::withSize(k, 40));
+        Image out = resample(src, *from, *to).image;
+        EXPECT_EQ(out.channelNames, src.channelNames);
+        for (int c = 0; c < 5; ++c) EXPECT_EQ(out.at(0, 0)[c], 0.0f) << layoutName(k);
+        for (int c = 0; c < 5; ++c) EXPECT_NEAR(out.at(20, 20)[c], 1.0f + c, 1e-5) << layoutName(k);
+    }
+}
+
+TEST(Resample, RejectsAnImageThatDoesNotMatchItsLayout) {
+    auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 32));
+    auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 8));
+    EXPECT_THROW(resample(Image(10, 10, 3), *from, *to), std::exception);
+}
+
+TEST(Resample, InterpolatedMapAgreesWithTheExactMap) {
+    // The area and bilinear filters interpolate the map output -> source over cells where
+    // its measured error is under a twentieth of a texel; exactMap evaluates every tap. On
+    // smooth inputs the two must agree far inside the accuracy the tests above ask for,
+    // for every pair, including the singular rims of the circular layouts.
+    Environment env = vmfEnv();
+    for (Filter f : {Filter::Area, Filter::Bilinear}) {
+        double worst = 0;
+        std::string worstPair;
+        for (const LayoutSpec& ss : comparableSpecs()) {
+            auto from = makeLayout(ss);
+            Image src = rasterize(env, *from, 2);
+            for (const LayoutSpec& ds : comparableSpecs()) {
+                auto to = makeLayout(ds);
+                ResampleOptions fitted, exact;
+                fitted.filter = exact.filter = f;
+                exact.exactMap = true;
+                const ResampleResult a = resample(src, *from, *to, fitted),
+                                     b = resample(src, *from, *to, exact);
+                const double e = relRmse(a.image, b.image, *to);
+                EXPECT_LT(e, 2e-3)
+                    << filterName(f) << ": " << ss.describe() << " -> " << ds.describe();
+                if (e > worst) worst = e, worstPair = ss.describe() + " -> " + ds.describe();
+            }
+        }
+        std::printf("[resample] %s, interpolated vs exact map: worst rel. RMSE %.2e (%s)\n",
+                    filterName(f), worst, worstPair.c_str());
+    }
+}

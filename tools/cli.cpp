@@ -1,0 +1,106 @@
+#include "cli.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace envmap::cli {
+
+TemporaryFiles& temporaries() {
+    static TemporaryFiles files;
+    return files;
+}
+
+namespace {
+extern "C" void removeTemporariesAndDie(int sig) {
+    temporaries().removeAll();
+    ::signal(sig, SIG_DFL);
+    ::raise(sig);  // the conventional 128 + signal status
+}
+}  // namespace
+
+void installSignalCleanup() {
+    temporaries();  // constructed before any handler can run
+    struct sigaction sa {};
+    sa.sa_handler = removeTemporariesAndDie;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+}
+
+void attach(WriteOptions& write) {
+    write.temporaries = &temporaries();
+    write.notice = [](const std::string& n) { std::fprintf(stderr, "envmap: %s\n", n.c_str()); };
+}
+
+int exitCode(ErrorKind kind) {
+    switch (kind) {
+        case ErrorKind::Usage:
+            return 2;
+        case ErrorKind::Input:
+        case ErrorKind::Output:
+            return 1;
+    }
+    return 1;
+}
+
+void addPrintingFlags(CLI::App* c, Printing& p, const std::string& verboseHelp) {
+    c->add_flag("-v,--verbose", p.verbose, verboseHelp);
+    c->add_flag("-q,--quiet", p.quiet, "print nothing but errors");
+    c->add_flag("--json", p.json, "print the report as JSON on stdout");
+}
+
+void addFileOptions(CLI::App* c, FileArgs& a, const FileOptionsHelp& h) {
+    c->add_option("INPUT", a.input, h.input)->required();
+    c->add_option("OUTPUT", a.output, h.output)->required();
+    c->add_option("--from", a.from,
+                  "input layout, overriding detection: " + joinNames(layoutNames()));
+    c->add_option(
+        "--from-convention", a.fromConvention,
+        "input convention: " + joinNames(conventionNames()) + " (default: detected, else gl)");
+    c->add_option("--from-arrangement", a.fromArrangement,
+                  "input cube arrangement (default: from the aspect ratio)");
+    c->add_option("--rotate", a.rotate, "rotate the environment: yaw,pitch,roll in degrees");
+    c->add_flag("--flip", a.flip, "mirror the environment (inside/outside view)");
+    c->add_option("--exposure", a.exposure, "exposure change in stops");
+    c->add_option("--filter", a.filter, "area (default), gaussian, bilinear, nearest");
+    c->add_option("--threads", a.threads, "worker threads (default: all cores)");
+    c->add_option("--format", a.format, "output pixel type: auto, half, float, uint8, uint16");
+    c->add_option("--compression", a.compression,
+                  "EXR compression: none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab");
+    c->add_option("--tonemap", a.toneMap, h.toneMap);
+    const std::string others = h.nanDefault == "keep" ? "zero, neighbors" : "keep, neighbors";
+    c->add_option("--nan", a.nan,
+                  "non-finite input texels: " + h.nanDefault + " (default), " + others);
+    c->add_option("--colorspace-in", a.colourIn,
+                  "input colour space (OpenColorIO), converted to scene_linear");
+    c->add_option("--colorspace-out", a.colourOut,
+                  "output colour space (OpenColorIO), from scene_linear");
+    c->add_option("--ocio-config", a.ocioConfig, "OpenColorIO config file (default: $OCIO)");
+    c->add_option("--max-memory", a.maxMemory,
+                  "memory budget for one image, e.g. 2G (default: half the RAM)");
+    c->add_flag("--force", a.force, "replace an existing output");
+}
+
+Progress::Progress(bool enabled, const char* what)
+    : enabled_(enabled && isatty(2)), what_(what), start_(std::chrono::steady_clock::now()) {}
+
+void Progress::operator()(double f) {
+    if (!enabled_) return;
+    std::lock_guard<std::mutex> lock(m_);
+    const double t =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (t < 1.0 || (f < 1.0 && t - last_ < 0.1)) return;
+    last_ = t;
+    const int w = 30, n = static_cast<int>(f * w);
+    std::fprintf(stderr, "\r  %s [%s%s] %3d%%", what_, std::string(n, '#').c_str(),
+                 std::string(w - n, ' ').c_str(), static_cast<int>(f * 100));
+    shown_ = true;
+}
+
+Progress::~Progress() {
+    if (shown_) std::fprintf(stderr, "\n");
+}
+
+}  // namespace envmap::cli

@@ -1,0 +1,74 @@
+// What the subcommands of the envmap CLI share: how a command registers itself, the
+// process's temporary-file registry (cleaned by the signal handler main.cpp installs), the
+// option groups several commands take, and printing. Each subcommand lives in
+// commands/<name>.cpp: it registers its options and owns its run function, which parses
+// the options into the library's terms, calls one library function and prints.
+#pragma once
+
+#include <envmap/frontend/convert_args.h>
+#include <envmap/io/image_io.h>
+#include <envmap/io/temporary_files.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace envmap::cli {
+
+struct Command {
+    CLI::App* app;
+    std::function<int()> run;  // returns the exit status; throws envmap::Error
+};
+using Commands = std::vector<Command>;
+
+void addInfo(CLI::App& app, Commands& commands);
+void addConvert(CLI::App& app, Commands& commands);  // to-cube, to-latlong, ...
+void addRender(CLI::App& app, Commands& commands);   // render, to-perspective
+void addAnalyze(CLI::App& app, Commands& commands);
+void addCompare(CLI::App& app, Commands& commands);  // compare, roundtrip
+void addBatch(CLI::App& app, Commands& commands);
+void addGenerate(CLI::App& app, Commands& commands);
+
+// The process's registry of temporaries in progress; SIGINT/SIGTERM remove them.
+TemporaryFiles& temporaries();
+void installSignalCleanup();
+
+// Every write of the CLI registers its temporaries and prints notices on stderr.
+void attach(WriteOptions& write);
+
+// Exit statuses, the CLI's contract (README "Files and failures"): 1 a file could not be
+// read or written, 2 the request itself is wrong; 3 is compare's --fail-above.
+int exitCode(ErrorKind kind);
+
+// --verbose, --quiet, --json.
+struct Printing {
+    bool verbose = false, quiet = false, json = false;
+};
+void addPrintingFlags(CLI::App* c, Printing& p, const std::string& verboseHelp);
+
+// The file options of FileArgs (input, output and their handling) with help texts fitted to
+// the command; `nanDefault` names FileArgs::nan's default in the help.
+struct FileOptionsHelp {
+    std::string input, output, toneMap, nanDefault = "keep";
+};
+void addFileOptions(CLI::App* c, FileArgs& a, const FileOptionsHelp& help);
+
+// A progress bar on stderr, only on a terminal and only once the work has run a second.
+class Progress {
+  public:
+    explicit Progress(bool enabled, const char* what = "resampling");
+    void operator()(double fraction);
+    ~Progress();
+
+  private:
+    bool enabled_, shown_ = false;
+    const char* what_;
+    double last_ = 0;
+    std::mutex m_;
+    std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace envmap::cli

@@ -1,0 +1,40 @@
+// envmap info: layout, size, channels, value range, NaN/Inf count and flux (describeFile).
+#include <envmap/frontend/convert_args.h>
+#include <envmap/tasks/info.h>
+
+#include <iostream>
+#include <memory>
+
+#include "../cli.h"
+
+namespace envmap::cli {
+namespace {
+
+struct Args {
+    std::string path, from, convention, arrangement;
+    bool json = false;
+};
+
+int run(const Args& a) {
+    const FileReport r =
+        describeFile(a.path, parseLayoutHints(a.from, a.convention, a.arrangement));
+    std::cout << (a.json ? toJson(r) + "\n" : toText(r));
+    return 0;
+}
+
+}  // namespace
+
+void addInfo(CLI::App& app, Commands& commands) {
+    auto a = std::make_shared<Args>();
+    auto* c = app.add_subcommand(
+        "info", "print the layout, size, channels, value range, NaN/Inf count and flux");
+    c->add_option("FILE", a->path, "environment map (or a {face} / {half} pattern)")->required();
+    c->add_option("--from", a->from, "layout, overriding detection");
+    c->add_option("--from-convention", a->convention,
+                  "convention: " + joinNames(conventionNames()));
+    c->add_option("--from-arrangement", a->arrangement, "cube arrangement");
+    c->add_flag("--json", a->json, "JSON on stdout");
+    commands.push_back({c, [a] { return run(*a); }});
+}
+
+}  // namespace envmap::cli
