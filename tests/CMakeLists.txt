@@ -35,6 +35,12 @@ add_executable(test_core_alone unit/core/core_alone.cpp)
 target_link_libraries(test_core_alone PRIVATE envmap::core)
 add_test(NAME CoreAlone.ResamplesWithoutAnyOtherLayer COMMAND test_core_alone)
 
+# Below the front end no message names a command-line flag: errors carry a Remedy that the
+# front end words (frontend/messages.h). Any string literal holding "--x" fails this.
+add_test(NAME Layering.NoCommandLineFlagsBelowTheFrontEnd
+  COMMAND sh -c "! grep -rnE '\"[^\"]*--[a-z]' core io render analysis tasks"
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/lib/envmap)
+
 # End-to-end: the real CLI on real files.
 function(envmap_e2e_test name)
   add_executable(${name} e2e/${name}.cpp e2e/cli_support.cpp)

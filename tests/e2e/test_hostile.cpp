@@ -206,34 +206,69 @@ pid_t spawnEnvmap(const std::vector<std::string>& args) {
 }
 }  // namespace
 
+// Starts a 4096x2048 float zip EXR write (long enough to be caught in the act) and returns
+// its PID once a temporary with data in it exists; -1 if the write finished first.
+pid_t startAndCatchWriting(const WorkDir& w, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> args = {
+        "to-latlong", sample("sky_latlong.exr"), w / "out.exr", "--width", "4096", "--format",
+        "float",      "--compression",           "zip"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    pid_t pid = spawnEnvmap(args);
+    if (pid <= 0) return -1;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+        for (const auto& f : w.files())
+            if (f.find(".envmap-tmp-") != std::string::npos && fs::file_size(w.path / f) > 0)
+                return pid;
+        int st;
+        if (waitpid(pid, &st, WNOHANG) == pid) return -1;
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    return -1;
+}
+
 TEST(Hostile, SignalDuringWriteLeavesNoPartialFile) {
     for (int sig : {SIGTERM, SIGINT}) {
         WorkDir w;
-        // a 4096x2048 float zip EXR takes long enough to write to be caught in the act
-        pid_t pid = spawnEnvmap({"to-latlong", sample("sky_latlong.exr"), w / "out.exr", "--width",
-                                 "4096", "--format", "float", "--compression", "zip"});
-        ASSERT_GT(pid, 0);
-        bool caught = false;
-        const auto t0 = std::chrono::steady_clock::now();
-        while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
-            for (const auto& f : w.files())
-                if (f.find(".envmap-tmp-") != std::string::npos && fs::file_size(w.path / f) > 0)
-                    caught = true;
-            if (caught) break;
-            int st;
-            if (waitpid(pid, &st, WNOHANG) == pid) {
-                pid = -1;
-                break;
-            }
-            std::this_thread::sleep_for(std::chrono::milliseconds(2));
-        }
-        ASSERT_TRUE(caught) << "the write finished before it could be interrupted";
+        const pid_t pid = startAndCatchWriting(w);
+        ASSERT_GT(pid, 0) << "the write finished before it could be interrupted";
         kill(pid, sig);
         int st = 0;
         waitpid(pid, &st, 0);
         EXPECT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == sig) << "status " << st;
         EXPECT_TRUE(w.files().empty()) << "left " << (w.files().empty() ? "" : w.files()[0]);
     }
+}
+
+// SIGKILL (a scheduler's last word after KillWait, the OOM killer) cannot be caught: the
+// temporary stays. The next write of that output removes it, because its process is gone,
+// and says so; the output itself is complete.
+TEST(Hostile, TemporaryOfAKilledWriterIsRemovedByTheNextRun) {
+    WorkDir w;
+    const pid_t pid = startAndCatchWriting(w);
+    ASSERT_GT(pid, 0) << "the write finished before it could be killed";
+    kill(pid, SIGKILL);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    ASSERT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == SIGKILL);
+    const auto left = w.files();
+    ASSERT_EQ(left.size(), 1u) << "expected exactly the killed writer's temporary";
+    EXPECT_NE(left[0].find(".out.exr.envmap-tmp-"), std::string::npos) << left[0];
+    EXPECT_NE(left[0].find("-" + std::to_string(pid) + "-"), std::string::npos) << left[0];
+
+    const CliRun r =
+        run("to-latlong " + sample("sky_latlong.exr") + " " + w / "out.exr --width 512");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find(left[0]), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("no longer exists"), std::string::npos) << r.err;
+    EXPECT_EQ(w.files(), std::vector<std::string>{"out.exr"});
+    // A second run has nothing to clean and says nothing.
+    const CliRun again =
+        run("to-latlong " + sample("sky_latlong.exr") + " " + w / "out.exr --width 512 --force");
+    EXPECT_EQ(again.code, 0);
+    EXPECT_EQ(again.err, "");
 }
 
 TEST(Hostile, ConcurrentWritersNeverInterleave) {

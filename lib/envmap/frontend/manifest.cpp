@@ -1,7 +1,8 @@
 // Batch manifests: JSON -> validated BatchJobs (schema in docs/batch.md).
-#include <envmap/frontend/manifest.h>
-#include <envmap/frontend/convert_args.h>
 #include <envmap/core/error.h>
+#include <envmap/core/hash.h>
+#include <envmap/frontend/convert_args.h>
+#include <envmap/frontend/manifest.h>
 #include <envmap/io/image_io.h>
 #include <glob.h>
 
@@ -216,12 +217,6 @@ std::string expandOutput(const Where& w, const std::string& tmpl, const std::str
     return out;
 }
 
-uint64_t fnv1a(const std::string& s) {
-    uint64_t h = 1469598103934665603ull;
-    for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-    return h;
-}
-
 std::string hex(uint64_t v) {
     char buf[17];
     std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
@@ -305,15 +300,8 @@ std::vector<BatchJob> loadManifest(const std::string& path) {
             } catch (const Error& e) {
                 throw Error(ErrorKind::Usage, w.prefix() + ": " + e.what());
             }
-            job.outputs = {job.output};
-            if (isFacePattern(job.output)) {
-                job.outputs.clear();
-                for (int face = 0; face < 6; ++face)
-                    job.outputs.push_back(expandPattern(job.output, "face", faceFileName(face)));
-            } else if (isHalfPattern(job.output)) {
-                job.outputs = {expandPattern(job.output, "half", "front"),
-                               expandPattern(job.output, "half", "back")};
-            }
+            // The files convertFile will write, by the same rule.
+            job.outputs = outputFiles(job.output, job.convert.to);
             for (const std::string& o : job.outputs) {
                 const std::string key = fs::weakly_canonical(o).string();
                 auto [it, fresh] = owner.emplace(key, "job " + std::to_string(n));
@@ -334,10 +322,6 @@ std::vector<BatchJob> loadManifest(const std::string& path) {
         }
     }
     return jobs;
-}
-
-int shardOf(const BatchJob& job, int count) {
-    return count <= 1 ? 0 : static_cast<int>(fnv1a(job.output) % static_cast<uint64_t>(count));
 }
 
 }  // namespace envmap

@@ -1,5 +1,5 @@
-#include <envmap/frontend/convert_args.h>
 #include <envmap/core/error.h>
+#include <envmap/frontend/convert_args.h>
 #include <envmap/frontend/render_args.h>
 
 namespace envmap {
@@ -43,8 +43,7 @@ void parseImageSize(const std::string& s, int* w, int* h, const std::string& opt
 
 RenderOptions toRenderOptions(const RenderArgs& a) {
     RenderOptions o = commonOptions(a);
-    o.object = parseOption<ObjectKind>("--object", a.object, parseObjectName,
-                                       {"none", "sphere", "torus", "cube", "mesh"});
+    o.object = parseOption<ObjectKind>("--object", a.object, parseObjectName, objectNames());
     if (!a.mesh.empty()) o.object = ObjectKind::Mesh;
     o.mesh = a.mesh;
     if (!a.mirrorPlane.empty() && a.mirrorFloor)

@@ -1,5 +1,5 @@
 // Which layout an image file holds. In order:
-//  1. what the caller says (--from, --convention, --arrangement);
+//  1. what the caller says (LayoutHints);
 //  2. envmap's own metadata (envmap:layout, envmap:convention, envmap:arrangement);
 //  3. OpenEXR's envmap attribute, which OpenImageIO reports as textureformat
 //     "LatLong Environment" / "CubeFace Environment": the openexr convention;

@@ -1,4 +1,5 @@
 #include <envmap/core/error.h>
+#include <envmap/core/name_table.h>
 #include <envmap/core/parallel.h>
 #include <envmap/render/render.h>
 
@@ -8,27 +9,22 @@
 
 namespace envmap {
 
-const char* objectName(ObjectKind k) {
-    switch (k) {
-        case ObjectKind::None:
-            return "none";
-        case ObjectKind::Sphere:
-            return "sphere";
-        case ObjectKind::Torus:
-            return "torus";
-        case ObjectKind::Cube:
-            return "cube";
-        case ObjectKind::Mesh:
-            return "mesh";
-    }
-    return "?";
-}
+namespace {
+constexpr Named<ObjectKind> kObjects[] = {{ObjectKind::None, "none"},
+                                          {ObjectKind::Sphere, "sphere"},
+                                          {ObjectKind::Torus, "torus"},
+                                          {ObjectKind::Cube, "cube"},
+                                          {ObjectKind::Mesh, "mesh"}};
+}  // namespace
 
+const char* objectName(ObjectKind k) {
+    return nameIn(kObjects, k);
+}
 std::optional<ObjectKind> parseObjectName(const std::string& name) {
-    for (ObjectKind k : {ObjectKind::None, ObjectKind::Sphere, ObjectKind::Torus, ObjectKind::Cube,
-                         ObjectKind::Mesh})
-        if (name == objectName(k)) return k;
-    return std::nullopt;
+    return parseIn(kObjects, name);
+}
+std::vector<std::string> objectNames() {
+    return namesIn(kObjects);
 }
 
 Scene makePreviewScene(ObjectKind object, const std::string& meshPath,

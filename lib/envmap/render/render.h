@@ -7,14 +7,15 @@
 // whose normals change fast across a pixel, does not alias.
 #pragma once
 
-#include <envmap/render/camera.h>
 #include <envmap/core/lookup.h>
+#include <envmap/render/camera.h>
 #include <envmap/render/scene.h>
 
 #include <array>
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace envmap {
 
@@ -35,6 +36,7 @@ Image renderScene(const Scene& scene, const Camera& camera, const EnvironmentLoo
 enum class ObjectKind { None, Sphere, Torus, Cube, Mesh };
 const char* objectName(ObjectKind k);  // "none", "sphere", "torus", "cube", "mesh"
 std::optional<ObjectKind> parseObjectName(const std::string& name);
+std::vector<std::string> objectNames();
 
 // The scene of `envmap render`: the object at the origin (unit sphere; torus of radii 1 and
 // 0.4 about +Y; cube of half side 0.8; a mesh fitted into the unit sphere), and the mirror

@@ -1,9 +1,12 @@
 // Running a batch: shard selection, up-to-date checks, the job pool under core and memory
 // budgets, failure isolation, the JSON report.
-#include <envmap/tasks/batch.h>
 #include <envmap/core/error.h>
-#include <envmap/io/image_io.h>
+#include <envmap/core/hash.h>
+#include <envmap/core/name_table.h>
 #include <envmap/core/parallel.h>
+#include <envmap/core/stopwatch.h>
+#include <envmap/io/image_io.h>
+#include <envmap/tasks/batch.h>
 
 #include <algorithm>
 #include <atomic>
@@ -14,8 +17,6 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
-
-#include <envmap/core/stopwatch.h>
 
 namespace fs = std::filesystem;
 
@@ -49,20 +50,23 @@ std::string needsRun(const BatchJob& job) {
 
 }  // namespace
 
+namespace {
+constexpr Named<JobStatus> kStatuses[] = {{JobStatus::Done, "done"},
+                                          {JobStatus::Skipped, "skipped"},
+                                          {JobStatus::Failed, "failed"},
+                                          {JobStatus::WouldRun, "would-run"},
+                                          {JobStatus::NotRun, "not-run"}};
+}  // namespace
+
 const char* jobStatusName(JobStatus s) {
-    switch (s) {
-        case JobStatus::Done:
-            return "done";
-        case JobStatus::Skipped:
-            return "skipped";
-        case JobStatus::Failed:
-            return "failed";
-        case JobStatus::WouldRun:
-            return "would-run";
-        case JobStatus::NotRun:
-            return "not-run";
-    }
-    return "?";
+    return nameIn(kStatuses, s);
+}
+std::optional<JobStatus> parseJobStatus(const std::string& name) {
+    return parseIn(kStatuses, name);
+}
+
+int shardOf(const BatchJob& job, int count) {
+    return count <= 1 ? 0 : static_cast<int>(fnv1a(job.output) % static_cast<uint64_t>(count));
 }
 
 int shardIndexFromEnvironment() {

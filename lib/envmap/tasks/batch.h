@@ -9,6 +9,7 @@
 #include <envmap/tasks/convert.h>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,7 @@ struct BatchOptions {
 
 enum class JobStatus { Done, Skipped, Failed, WouldRun, NotRun };
 const char* jobStatusName(JobStatus s);  // done skipped failed would-run not-run
+std::optional<JobStatus> parseJobStatus(const std::string& name);
 
 struct JobResult {
     int manifestIndex = 0;
@@ -69,7 +71,7 @@ BatchResult runBatch(const std::vector<BatchJob>& jobs, const BatchOptions& opti
 
 std::string toJson(const BatchResult& r);
 
-// K of --shard K/N from the scheduler's environment: SLURM_ARRAY_TASK_ID (minus
+// The shard index K from the scheduler's environment: SLURM_ARRAY_TASK_ID (minus
 // SLURM_ARRAY_TASK_MIN when set) or JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs);
 // -1 when neither is set.
 int shardIndexFromEnvironment();

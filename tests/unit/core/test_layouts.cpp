@@ -1,5 +1,5 @@
 // Geometry core: round trips, known positions, texel solid angles and seams for every
-// layout (tests mirror lib/src/layouts/).
+// layout (tests mirror lib/envmap/core/layouts/).
 #include <envmap/core/layout.h>
 #include <gtest/gtest.h>
 

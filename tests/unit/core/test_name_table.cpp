@@ -1,11 +1,13 @@
 // Every enum's names come from one table: each listed name parses back to a value whose
 // name it is, aliases parse, and unknown names do not.
 #include <envmap/analysis/analysis.h>
-#include <envmap/tasks/convert.h>
 #include <envmap/core/filter.h>
-#include <envmap/io/image_io.h>
 #include <envmap/core/layout.h>
 #include <envmap/core/tonemap.h>
+#include <envmap/io/image_io.h>
+#include <envmap/render/render.h>
+#include <envmap/tasks/batch.h>
+#include <envmap/tasks/convert.h>
 #include <gtest/gtest.h>
 
 using namespace envmap;
@@ -34,6 +36,12 @@ TEST(NameTable, EveryNameParsesBackToItself) {
     expectRoundTrip(pixelTypeNames(), parsePixelType, pixelTypeName, 5);
     expectRoundTrip(nanPolicyNames(), parseNanPolicy, nanPolicyName, 3);
     expectRoundTrip(quantityNames(), parseQuantity, quantityName, 3);
+    expectRoundTrip(objectNames(), parseObjectName, objectName, 5);
+    std::vector<std::string> statuses;
+    for (JobStatus s : {JobStatus::Done, JobStatus::Skipped, JobStatus::Failed, JobStatus::WouldRun,
+                        JobStatus::NotRun})
+        statuses.push_back(jobStatusName(s));
+    expectRoundTrip(statuses, parseJobStatus, jobStatusName, 5);
 }
 
 TEST(NameTable, AliasesParseToTheirValue) {
