@@ -3,10 +3,13 @@
 #include <envmap/frontend/manifest.h>
 #include <envmap/frontend/messages.h>
 #include <envmap/tasks/batch.h>
+#include <envmap/tasks/batch_reports.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <memory>
 
 #include "../cli.h"
@@ -15,10 +18,35 @@ namespace envmap::cli {
 namespace {
 
 struct Args {
-    std::string manifest, maxMemory, report, shard;
+    std::vector<std::string> files;  // the manifest, or the reports with --merge-reports
+    std::string maxMemory, report, shard;
     int jobs = 1;
-    bool force = false, dryRun = false, failFast = false, quiet = false;
+    bool force = false, dryRun = false, failFast = false, quiet = false, merge = false;
 };
+
+// Where this run happens, for the report: enough to tell shards, reruns and hosts apart.
+std::map<std::string, std::string> runContext() {
+    std::map<std::string, std::string> c;
+    char host[256] = {};
+    if (::gethostname(host, sizeof host - 1) == 0) c["host"] = host;
+    c["pid"] = std::to_string(::getpid());
+    for (const char* v : {"SLURM_JOB_ID", "SLURM_ARRAY_JOB_ID", "SLURM_ARRAY_TASK_ID",
+                          "SLURM_RESTART_COUNT", "JOB_COMPLETION_INDEX"})
+        if (const char* value = std::getenv(v)) c[v] = value;
+    return c;
+}
+
+int runMerge(const Args& a) {
+    const MergedReport m = mergeReports(a.files);
+    if (!a.report.empty()) {
+        WriteOptions wo;
+        wo.overwrite = true;
+        attach(wo);
+        writeTextFile(a.report, toJson(m) + "\n", wo);
+    }
+    if (!a.quiet) std::printf("%s", toText(m).c_str());
+    return m.ok() ? 0 : 1;
+}
 
 // "K/N", or "/N" with K from the scheduler's environment.
 void parseShard(const std::string& s, int* k, int* n) {
@@ -26,8 +54,9 @@ void parseShard(const std::string& s, int* k, int* n) {
     try {
         if (slash == std::string::npos) throw std::invalid_argument(s);
         *n = std::stoi(s.substr(slash + 1));
+        if (*n < 1) throw std::invalid_argument(s);
         if (slash == 0) {
-            *k = shardIndexFromEnvironment();
+            *k = shardIndexFromEnvironment(*n);
             if (*k < 0)
                 throw Error(ErrorKind::Usage,
                             "--shard /N: neither SLURM_ARRAY_TASK_ID nor JOB_COMPLETION_INDEX is "
@@ -43,7 +72,12 @@ void parseShard(const std::string& s, int* k, int* n) {
 }
 
 int run(const Args& a) {
-    const std::vector<BatchJob> jobs = loadManifest(a.manifest);
+    if (a.merge) return runMerge(a);
+    if (a.files.size() != 1)
+        throw Error(ErrorKind::Usage,
+                    "batch takes one manifest (several files only with "
+                    "--merge-reports)");
+    const std::vector<BatchJob> jobs = loadManifest(a.files[0]);
     BatchOptions o;
     o.jobs = a.jobs;
     if (a.jobs < 1) throw Error(ErrorKind::Usage, "-j must be at least 1");
@@ -64,7 +98,8 @@ int run(const Args& a) {
             std::fprintf(stderr, "\r\033[K  [%d/%d] %d running, ETA %.0f s %s", done, total,
                          running, eta, current.c_str());
         };
-    const BatchResult r = runBatch(jobs, o);
+    BatchResult r = runBatch(jobs, o);
+    r.context = runContext();
     if (tty) std::fprintf(stderr, "\r\033[K");
     if (!a.report.empty()) {
         WriteOptions wo;
@@ -95,7 +130,11 @@ int run(const Args& a) {
 void addBatch(CLI::App& app, Commands& commands) {
     auto a = std::make_shared<Args>();
     auto* c = app.add_subcommand("batch", "run the conversions of a JSON manifest (docs/batch.md)");
-    c->add_option("MANIFEST", a->manifest, "the manifest")->required();
+    c->add_option("MANIFEST", a->files, "the manifest (with --merge-reports: the shards' reports)")
+        ->required();
+    c->add_flag("--merge-reports", a->merge,
+                "merge the --report files of a sharded run into one summary (--report OUT); "
+                "exit 1 when a job failed, a shard has no report or a job ran twice");
     c->add_option("-j,--jobs", a->jobs, "jobs at once (threads per job: cores / jobs)");
     c->add_option("--max-memory", a->maxMemory,
                   "memory budget of all running jobs, e.g. 8G (default: half the RAM)");

@@ -69,13 +69,33 @@ int shardOf(const BatchJob& job, int count) {
     return count <= 1 ? 0 : static_cast<int>(fnv1a(job.output) % static_cast<uint64_t>(count));
 }
 
-int shardIndexFromEnvironment() {
-    if (const char* id = std::getenv("SLURM_ARRAY_TASK_ID")) {
-        int k = std::atoi(id);
-        if (const char* min = std::getenv("SLURM_ARRAY_TASK_MIN")) k -= std::atoi(min);
-        return k;
+namespace {
+long environmentNumber(const char* name, const char* value) {
+    try {
+        size_t used = 0;
+        const long v = std::stol(value, &used);
+        if (used == std::string(value).size() && v >= 0) return v;
+    } catch (...) {
     }
-    if (const char* id = std::getenv("JOB_COMPLETION_INDEX")) return std::atoi(id);
+    throw Error(ErrorKind::Usage, std::string("$") + name + "='" + value + "' is not an index");
+}
+}  // namespace
+
+int shardIndexFromEnvironment(int count) {
+    if (count < 1) throw Error(ErrorKind::Usage, "the shard count must be at least 1");
+    for (const char* name : {"SLURM_ARRAY_TASK_ID", "JOB_COMPLETION_INDEX"}) {
+        const char* id = std::getenv(name);
+        if (!id) continue;
+        if (const char* n = std::getenv("SLURM_ARRAY_TASK_COUNT");
+            n && std::string(name) == "SLURM_ARRAY_TASK_ID") {
+            const long tasks = environmentNumber("SLURM_ARRAY_TASK_COUNT", n);
+            if (tasks > count)
+                throw Error(ErrorKind::Usage, "the array has " + std::to_string(tasks) +
+                                                  " tasks for " + std::to_string(count) +
+                                                  " shards: tasks would repeat shards");
+        }
+        return static_cast<int>(environmentNumber(name, id) % count);
+    }
     return -1;
 }
 
@@ -182,6 +202,8 @@ BatchResult runBatch(const std::vector<BatchJob>& all, const BatchOptions& o) {
         r.notRun += jr.status == JobStatus::NotRun || jr.status == JobStatus::WouldRun;
     }
     r.seconds = detail::secondsSince(t0);
+    r.shardIndex = o.shardIndex;
+    r.shardCount = o.shardCount;
     return r;
 }
 
@@ -189,6 +211,8 @@ std::string toJson(const BatchResult& r) {
     nlohmann::ordered_json j;
     j["summary"] = {{"jobs", r.jobs.size()}, {"done", r.done},      {"skipped", r.skipped},
                     {"failed", r.failed},    {"not_run", r.notRun}, {"seconds", r.seconds}};
+    j["shard"] = {{"index", r.shardIndex}, {"count", r.shardCount}};
+    if (!r.context.empty()) j["context"] = r.context;
     j["jobs"] = nlohmann::ordered_json::array();
     for (const JobResult& jr : r.jobs) {
         nlohmann::ordered_json e = {{"job", jr.manifestIndex}, {"input", jr.input},

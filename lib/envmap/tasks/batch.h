@@ -9,6 +9,7 @@
 #include <envmap/tasks/convert.h>
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -65,15 +66,23 @@ struct BatchResult {
     std::vector<JobResult> jobs;  // this shard's jobs, in manifest order
     int done = 0, skipped = 0, failed = 0, notRun = 0;
     double seconds = 0;
+    int shardIndex = 0, shardCount = 1;
+    // Where the run happened, as the caller describes it (host, pid, scheduler job and task
+    // ids): written into the report as "context".
+    std::map<std::string, std::string> context;
 };
 
 BatchResult runBatch(const std::vector<BatchJob>& jobs, const BatchOptions& options);
 
 std::string toJson(const BatchResult& r);
 
-// The shard index K from the scheduler's environment: SLURM_ARRAY_TASK_ID (minus
-// SLURM_ARRAY_TASK_MIN when set) or JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs);
-// -1 when neither is set.
-int shardIndexFromEnvironment();
+// The shard K (of `count`) from the scheduler's environment: SLURM_ARRAY_TASK_ID or
+// JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs), modulo `count`. Any `count` consecutive
+// indices therefore cover every shard once: --array=0-3 and --array=1-4 alike, and a task
+// resubmitted alone (--array=2, whose SLURM_ARRAY_TASK_MIN is 2) keeps its shard. -1 when
+// neither variable is set. Throws Error(Usage) when the array has more tasks than shards
+// (SLURM_ARRAY_TASK_COUNT > count: tasks would repeat shards) or the index is not a
+// number.
+int shardIndexFromEnvironment(int count);
 
 }  // namespace envmap
