@@ -5,7 +5,8 @@
 #   install-deps.sh           what building the library and the CLI needs (the quick start)
 #   install-deps.sh --tests   that, plus what the test suite and benchmarks need: GoogleTest,
 #                             Google Benchmark, and the real peers the tests run (chromium,
-#                             Blender, ffmpeg, OpenImageIO's and OpenEXR's command-line tools)
+#                             Blender, ffmpeg, OpenImageIO's and OpenEXR's command-line tools,
+#                             and a single-node SLURM: slurmctld, slurmd, the client, munge)
 #
 # openimageio-tools is in the first group although envmap runs none of its programs:
 # Debian's OpenImageIO CMake config imports their targets (OpenImageIO::iconvert, ...) and
@@ -16,7 +17,8 @@ build=(build-essential cmake ninja-build pkg-config
        libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libopencolorio-dev
        libcli11-dev nlohmann-json3-dev libtinyobjloader-dev libpng-dev fonts-dejavu-core)
 # Installed without their recommended packages: nothing here needs them.
-tests=(libgtest-dev libbenchmark-dev openexr bc blender ffmpeg)
+tests=(libgtest-dev libbenchmark-dev openexr bc blender ffmpeg
+       slurmctld slurmd slurm-client munge)
 # Installed with their recommended packages (fonts, Mesa), as the browser tests were run.
 peers=(chromium)
 

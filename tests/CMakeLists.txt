@@ -62,3 +62,11 @@ envmap_e2e_test(test_render_cli)
 envmap_e2e_test(test_peers)
 # The check against OpenImageIO's texture system calls it directly.
 target_link_libraries(test_peers PRIVATE OpenImageIO::OpenImageIO)
+
+# A real single-node SLURM (munged, slurmctld, slurmd) started and stopped by the test:
+# job arrays, cancellation and requeue, SIGKILL mid-write, the merge step. Alone, because
+# it keeps both cores busy and the e2e tests have time bounds.
+add_test(NAME Slurm.ArraysRequeueKillAndMerge
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh $<TARGET_FILE:envmap>)
+set_tests_properties(Slurm.ArraysRequeueKillAndMerge PROPERTIES
+  SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 900)

@@ -54,8 +54,8 @@ MergedReport mergeReports(const std::vector<std::string>& paths) {
     MergedReport m;
     m.reports = paths;
     std::set<int> shards;
-    std::map<int, JobResult> jobs;
-    std::map<int, int> doneCount;
+    std::map<std::string, JobResult> jobs;  // by first output
+    std::map<std::string, int> doneCount;
     for (const std::string& path : paths) {
         const json j = readReport(path);
         int index = 0, count = 1;
@@ -87,17 +87,17 @@ MergedReport mergeReports(const std::vector<std::string>& paths) {
             } catch (const std::exception&) {
                 throw Error(ErrorKind::Input, path + ": a job entry is not a batch report's");
             }
-            if (r.status == JobStatus::Done) ++doneCount[r.manifestIndex];
-            auto it = jobs.find(r.manifestIndex);
-            if (it == jobs.end() || rank(r.status) > rank(it->second.status))
-                jobs[r.manifestIndex] = r;
+            const std::string key = r.outputs.empty() ? r.input : r.outputs[0];
+            if (r.status == JobStatus::Done) ++doneCount[key];
+            auto it = jobs.find(key);
+            if (it == jobs.end() || rank(r.status) > rank(it->second.status)) jobs[key] = r;
         }
     }
     for (int k = 0; k < m.shardCount; ++k)
         if (!shards.count(k)) m.missingShards.push_back(k);
-    for (const auto& [index, n] : doneCount)
-        if (n > 1) m.ranTwice.push_back(index);
-    for (auto& [index, r] : jobs) {
+    for (const auto& [key, n] : doneCount)
+        if (n > 1) m.ranTwice.push_back(key);
+    for (auto& [key, r] : jobs) {
         m.done += r.status == JobStatus::Done;
         m.skipped += r.status == JobStatus::Skipped;
         m.failed += r.status == JobStatus::Failed;
@@ -105,6 +105,10 @@ MergedReport mergeReports(const std::vector<std::string>& paths) {
         m.jobSeconds += r.seconds;
         m.jobs.push_back(std::move(r));
     }
+    std::stable_sort(m.jobs.begin(), m.jobs.end(), [](const JobResult& a, const JobResult& b) {
+        return a.manifestIndex != b.manifestIndex ? a.manifestIndex < b.manifestIndex
+                                                  : a.input < b.input;
+    });
     return m;
 }
 
@@ -150,7 +154,7 @@ std::string toText(const MergedReport& m) {
             s << "failed    job " << r.manifestIndex << ": " << r.input << ": " << r.error << "\n";
     for (int k : m.missingShards)
         s << "missing   shard " << k << "/" << m.shardCount << ": no report\n";
-    for (int k : m.ranTwice) s << "ran twice job " << k << "\n";
+    for (const std::string& k : m.ranTwice) s << "ran twice " << k << "\n";
     return s.str();
 }
 

@@ -15,8 +15,10 @@ struct MergedReport {
     std::vector<std::string> reports;
     int shardCount = 0;              // as the reports state it (they must agree)
     std::vector<int> missingShards;  // shards 0..shardCount-1 with no report
-    std::vector<JobResult> jobs;     // every job once, in manifest order
-    std::vector<int> ranTwice;       // manifest indices done by more than one report
+    // Every job once, in manifest order (a glob entry's jobs by input). A job is known by
+    // its first output: the manifest gives every output to one job only.
+    std::vector<JobResult> jobs;
+    std::vector<std::string> ranTwice;  // jobs (first outputs) done by more than one report
     int done = 0, skipped = 0, failed = 0, notRun = 0;
     double jobSeconds = 0;    // the sum of the jobs' own times (CPU-side cost)
     double longestShard = 0;  // the slowest shard's wall time (the array's critical path)

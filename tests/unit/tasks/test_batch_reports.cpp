@@ -125,7 +125,7 @@ TEST(MergeReports, MissingShardsAndJobsRunTwiceAreFlagged) {
         {d.write("a.json", shard(0, 4, {{0, JobStatus::Done}, {4, JobStatus::Done}}, 1)),
          d.write("b.json", shard(2, 4, {{4, JobStatus::Done}, {2, JobStatus::Skipped}}, 1))});
     EXPECT_EQ(m.missingShards, (std::vector<int>{1, 3}));
-    EXPECT_EQ(m.ranTwice, std::vector<int>{4});
+    EXPECT_EQ(m.ranTwice, std::vector<std::string>{"out4.exr"});
     EXPECT_FALSE(m.ok());
     // A rerun's "skipped" does not hide the first run's "done".
     const MergedReport r =
@@ -134,6 +134,20 @@ TEST(MergeReports, MissingShardsAndJobsRunTwiceAreFlagged) {
     ASSERT_EQ(r.jobs.size(), 1u);
     EXPECT_EQ(r.jobs[0].status, JobStatus::Done);
     EXPECT_TRUE(r.ok());
+}
+
+TEST(MergeReports, JobsOfOneGlobEntryAreKnownByTheirOutputs) {
+    // One manifest entry "in/*.exr" makes several jobs with the same manifest index.
+    Reports d;
+    BatchResult a = shard(0, 2, {{0, JobStatus::Done}}, 1),
+                b = shard(1, 2, {{0, JobStatus::Done}}, 1);
+    b.jobs[0].input = "in/other.exr";
+    b.jobs[0].outputs = {"out/other.exr"};
+    const MergedReport m = mergeReports({d.write("a.json", a), d.write("b.json", b)});
+    EXPECT_EQ(m.jobs.size(), 2u);
+    EXPECT_EQ(m.done, 2);
+    EXPECT_TRUE(m.ranTwice.empty());
+    EXPECT_TRUE(m.ok());
 }
 
 TEST(MergeReports, BadReportsNameTheFile) {
