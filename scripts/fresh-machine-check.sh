@@ -10,8 +10,9 @@
 # The debootstrap base is cached as a tarball in $ENVMAP_FRESH_CACHE (default
 # /var/cache/envmap-fresh) and reused; --no-cache builds it from nothing (and refreshes
 # the cache). The mirror and the apt sources are the host's own Debian entries. Needs
-# root (chroot); mounts only /proc in each chroot and unmounts everything under its work
-# folder before deleting it, never deleting across a mount point.
+# root (chroot); mounts only /proc and /sys (with its cgroup mounts, as a booted machine has
+# them) in each chroot and unmounts everything under its work folder before deleting it,
+# never deleting across a mount point.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 use_cache=1
@@ -133,6 +134,10 @@ for i in "${!commands[@]}"; do
     cp /etc/resolv.conf "$dir/etc/resolv.conf" 2>/dev/null || true
     git clone -q "$root" "$dir/root/envmap"
     mount -t proc proc "$dir/proc"
+    # /sys with its cgroup mounts, as every booted machine has them (slurmd will not start
+    # without a cgroup filesystem). A slave copy: unmounting it never touches the host's.
+    mount --rbind /sys "$dir/sys"
+    mount --make-rslave "$dir/sys"
     read -r n_base mib_base < <(package_totals "$dir")
     log="$work/command-$i.log"
     echo "fresh-machine-check: [$((i + 1))/2] $cmd"
