@@ -53,7 +53,10 @@ void addPrintingFlags(CLI::App* c, Printing& p, const std::string& verboseHelp) 
 
 void addFileOptions(CLI::App* c, FileArgs& a, const FileOptionsHelp& h) {
     c->add_option("INPUT", a.input, h.input)->required();
-    c->add_option("OUTPUT", a.output, h.output)->required();
+    if (h.outputRequired)
+        c->add_option("OUTPUT", a.output, h.output)->required();
+    else
+        c->add_option("-o,--output", a.output, h.output);
     c->add_option("--from", a.from,
                   "input layout, overriding detection: " + joinNames(layoutNames()));
     c->add_option(

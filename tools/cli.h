@@ -31,6 +31,7 @@ void addAnalyze(CLI::App& app, Commands& commands);
 void addCompare(CLI::App& app, Commands& commands);  // compare, roundtrip
 void addBatch(CLI::App& app, Commands& commands);
 void addGenerate(CLI::App& app, Commands& commands);
+void addIrradiance(CLI::App& app, Commands& commands);
 
 // The process's registry of temporaries in progress; SIGINT/SIGTERM remove them.
 TemporaryFiles& temporaries();
@@ -53,6 +54,7 @@ void addPrintingFlags(CLI::App* c, Printing& p, const std::string& verboseHelp);
 // the command; `nanDefault` names FileArgs::nan's default in the help.
 struct FileOptionsHelp {
     std::string input, output, toneMap, nanDefault = "keep";
+    bool outputRequired = true;  // false: --output FILE instead of the OUTPUT argument
 };
 void addFileOptions(CLI::App* c, FileArgs& a, const FileOptionsHelp& help);
 

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     cli::addCompare(app, commands);
     cli::addBatch(app, commands);
     cli::addGenerate(app, commands);
+    cli::addIrradiance(app, commands);
 
     try {
         app.parse(argc, argv);

@@ -393,3 +393,43 @@ TEST(Cli, GenerateIsQuietWithQ) {
     EXPECT_EQ(r.out, "");
     EXPECT_TRUE(fs::exists(w / "g.exr"));
 }
+
+// envmap irradiance: a constant sky of radiance c gives E = pi c everywhere, so the map
+// (E / pi) is c in every texel and L_00 = 2 sqrt(pi) c; a sky brighter above than below
+// lights an upward normal more than a downward one; bad requests fail cleanly.
+TEST(Cli, IrradianceOfAConstantSkyIsItsRadiance) {
+    WorkDir w;
+    const float c = 2.5f;
+    Image sky(64, 32, 3);
+    for (float& v : sky.pixels) v = c;
+    tagLayout(sky, LayoutSpec::withSize(LayoutKind::LatLong, 32));
+    writeImage(w / "constant.exr", sky, {});
+    CliRun r = run("irradiance " + w / "constant.exr" + " -o " + w / "irr.exr" +
+                   " --layout latlong --size 16 --json " + w / "sh.json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Image irr = readImage(w / "irr.exr");
+    ASSERT_EQ(irr.width, 32);
+    double worst = 0;
+    for (float v : irr.pixels) worst = std::max(worst, std::abs(v - double(c)));
+    EXPECT_LT(worst, 1e-3 * c);  // measured 2e-5: the rasterized texels' own error
+    std::ifstream f(w / "sh.json");
+    const auto j = nlohmann::json::parse(f);
+    EXPECT_EQ(j["order"], 3);
+    ASSERT_EQ(j["radiance"].size(), 3u);
+    ASSERT_EQ(j["radiance"][0].size(), 9u);
+    EXPECT_NEAR(j["radiance"][1][0].get<double>(), 2 * std::sqrt(kPi) * c, 1e-4);
+    EXPECT_NEAR(j["irradiance"][2][0].get<double>(), kPi * 2 * std::sqrt(kPi) * c, 1e-3);
+    EXPECT_NE(j["basis"].get<std::string>().find("Condon-Shortley"), std::string::npos);
+
+    // The shipped sky: more light from above (+Y) than from below.
+    r = run("irradiance " + sample("sky_latlong.exr") + " --order 2 -o " + w / "sky_irr.exr" +
+            " --layout latlong --size 8");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Image s = readImage(w / "sky_irr.exr");
+    EXPECT_GT(s.at(8, 0)[1], 2 * s.at(8, 7)[1]);
+
+    EXPECT_EQ(run("irradiance " + w / "constant.exr" + " --order 7").code, 2);
+    const CliRun again = run("irradiance " + w / "constant.exr" + " -o " + w / "irr.exr");
+    EXPECT_EQ(again.code, 1);
+    EXPECT_NE(again.err.find("exists (use --force to replace it)"), std::string::npos) << again.err;
+}
