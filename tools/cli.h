@@ -32,6 +32,7 @@ void addCompare(CLI::App& app, Commands& commands);  // compare, roundtrip
 void addBatch(CLI::App& app, Commands& commands);
 void addGenerate(CLI::App& app, Commands& commands);
 void addIrradiance(CLI::App& app, Commands& commands);
+void addPrefilter(CLI::App& app, Commands& commands);  // prefilter, brdf-lut
 
 // The process's registry of temporaries in progress; SIGINT/SIGTERM remove them.
 TemporaryFiles& temporaries();

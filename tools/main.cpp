@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
     cli::addBatch(app, commands);
     cli::addGenerate(app, commands);
     cli::addIrradiance(app, commands);
+    cli::addPrefilter(app, commands);
 
     try {
         app.parse(argc, argv);

@@ -433,3 +433,33 @@ TEST(Cli, IrradianceOfAConstantSkyIsItsRadiance) {
     EXPECT_EQ(again.code, 1);
     EXPECT_NE(again.err.find("exists (use --force to replace it)"), std::string::npos) << again.err;
 }
+
+// envmap prefilter and brdf-lut: one file per level, each tagged with its roughness; a
+// constant sky stays constant at every level; bad requests fail before any work.
+TEST(Cli, PrefilterWritesOneTaggedFilePerLevel) {
+    WorkDir w;
+    Image sky(64, 32, 3);
+    for (float& v : sky.pixels) v = 0.75f;
+    tagLayout(sky, LayoutSpec::withSize(LayoutKind::LatLong, 32));
+    writeImage(w / "constant.exr", sky, {});
+    CliRun r = run("prefilter " + w / "constant.exr" + " " + w / "pf_{level}.exr --size 16");
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (int k = 0; k < 5; ++k) {  // 16, 8, 4, 2, 1
+        const std::string f = w / ("pf_" + std::to_string(k) + ".exr");
+        const Image img = readImage(f);
+        EXPECT_EQ(img.width, 4 * (16 >> k)) << f;
+        EXPECT_EQ(std::stod(readAttribute(f, "envmap:roughness")), k / 4.0) << f;
+        auto L = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 16 >> k));
+        for (int j = 0; j < img.height; ++j)
+            for (int i = 0; i < img.width; ++i)
+                if (L->inside({i + 0.5, j + 0.5})) ASSERT_NEAR(img.at(i, j)[0], 0.75f, 3e-3) << f;
+    }
+    EXPECT_EQ(run("prefilter " + w / "constant.exr" + " " + w / "one.exr --size 16").code, 2);
+    EXPECT_FALSE(fs::exists(w / "one.exr"));
+    r = run("brdf-lut " + w / "lut.exr --size 32 --samples 256");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Image lut = readImage(w / "lut.exr");
+    EXPECT_EQ(lut.width, 32);
+    EXPECT_NEAR(lut.at(31, 0)[0] + lut.at(31, 0)[1], 1.0, 0.03);  // smooth, head-on
+    EXPECT_EQ(run("brdf-lut " + w / "lut.exr").code, 1);          // exists, no --force
+}

@@ -1,0 +1,54 @@
+// Image-based lighting for engines: radiance prefiltered with the GGX (Trowbridge-Reitz)
+// distribution per roughness, and the split-sum BRDF table (Karis, "Real Shading in Unreal
+// Engine 4", SIGGRAPH 2013).
+//
+// Level k of a prefiltered chain holds, for each texel's direction n, the radiance
+// averaged over the GGX lobe of roughness r_k around n with the split sum's assumption
+// n = v = r: sum L(l) (n.l) / sum (n.l) over directions l = 2 (n.h) h - n, h drawn from
+// D(h) (n.h) (so l has the pdf D / 4). alpha = r^2 (Karis); D(h) = alpha^2 / (pi ((n.h)^2
+// (alpha^2 - 1) + 1)^2). Roughness per level: r_k = k / (levels - 1) (linear), level 0 the
+// plain area-filtered map (r = 0).
+//
+// Evaluation: the map's brightest texels (above 32 times its mean radiance, at most 2048,
+// the largest in flux: a sun) are summed exactly, each with its solid angle and the lobe's
+// weight D(h) (n.l) / 4, over the estimator's expected denominator W(alpha) = integral of
+// (n.l) D / 4; the rest by M Hammersley samples per texel, each read with a filtered lookup
+// (lookup.h) over the solid angle it stands for, 1 / (M pdf) (filtered importance sampling,
+// Krivanek and Colbert, GPU Gems 3, 2008). Sampling alone hits or misses a small HDR sun
+// with a few samples (fireflies: 78% off a brute-force sum at 64 samples, measured); the
+// split is within about 1% of it (tests/unit/core/test_prefilter.cpp).
+#pragma once
+
+#include <envmap/core/image.h>
+#include <envmap/core/layout.h>
+
+#include <vector>
+
+namespace envmap {
+
+double ggxDistribution(double nh, double alpha);
+double roughnessOfLevel(int level, int levels);  // linear: level / (levels - 1)
+
+struct PrefilterOptions {
+    int levels = 0;     // 0: down to 1 texel (log2(size) + 1 levels)
+    int samples = 128;  // per texel of levels >= 1
+    int threads = 0;
+};
+
+// The levels' layouts: `level0` at size max(1, size >> k) (LayoutSpec::withSize).
+std::vector<LayoutSpec> prefilterLevels(const LayoutSpec& level0, int levels);
+
+// Level k of the chain in prefilterLevels(level0, levels)[k]. Deterministic for any
+// thread count.
+std::vector<Image> prefilterGGX(const Image& src, const Layout& from, const LayoutSpec& level0,
+                                const PrefilterOptions& options = {});
+
+// The split-sum environment BRDF (Karis 2013): texel (i, j) of a size x size image holds,
+// for n.v = (i + 0.5) / size and roughness r = (j + 0.5) / size (row 0 first), the scale A
+// and bias B (channels R, G; B is 0) with which the specular integral is F0 A + B under
+// Schlick's Fresnel, GGX with alpha = r^2 and Smith's separable G with k = alpha / 2:
+// A = mean of (1 - Fc) G_vis, B = mean of Fc G_vis, Fc = (1 - v.h)^5,
+// G_vis = G (v.h) / ((n.h) (n.v)), over M Hammersley samples of h.
+Image brdfLut(int size, int samples = 1024);
+
+}  // namespace envmap

@@ -1,0 +1,83 @@
+#include <envmap/core/error.h>
+#include <envmap/core/stopwatch.h>
+#include <envmap/tasks/prefilter_file.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+namespace envmap {
+
+PrefilterReport prefilterFile(const PrefilterFileOptions& o) {
+    PrefilterReport rep;
+    if (o.size < 1) throw Error(ErrorKind::Usage, "the size must be positive");
+    const LayoutSpec level0 =
+        LayoutSpec::withSize(o.layout.kind, o.size, o.layout.convention, o.layout.arrangement);
+    rep.levels = prefilterLevels(level0, o.prefilter.levels);
+    const int n = static_cast<int>(rep.levels.size());
+    if (n > 1 && o.output.find("{level}") == std::string::npos)
+        throw Error(ErrorKind::Usage, o.output + ": " + std::to_string(n) +
+                                          " levels need {level} in the output name");
+    std::vector<std::string> paths;
+    for (int k = 0; k < n; ++k) {
+        const std::string path = expandPattern(o.output, "level", std::to_string(k));
+        for (const std::string& f : outputFiles(path, level0.kind)) paths.push_back(f);
+        checkImageBudget(rep.levels[k].width, rep.levels[k].height, 4, o.maxBytes);
+    }
+    checkOutputPaths(paths, o.input, o.write.overwrite);
+
+    auto t0 = std::chrono::steady_clock::now();
+    const PreparedSource src = prepareSource(o);
+    rep.source = src.detection;
+    auto from = makeLayout(src.spec);
+    rep.secondsRead = detail::secondsSince(t0);
+
+    auto t1 = std::chrono::steady_clock::now();
+    std::vector<Image> chain = prefilterGGX(src.image, *from, level0, o.prefilter);
+    rep.secondsPrefilter = detail::secondsSince(t1);
+
+    // Each file is written atomically; if a level fails, the levels this call wrote before
+    // it are removed, so a failure never leaves part of a chain.
+    auto t2 = std::chrono::steady_clock::now();
+    std::vector<std::string> written;
+    try {
+        for (int k = 0; k < n; ++k) {
+            Image& img = chain[k];
+            const double r = roughnessOfLevel(k, n);
+            rep.roughness.push_back(r);
+            tagLayout(img, rep.levels[k]);
+            img.metadata["envmap:prefilter"] = "ggx split-sum (n = v = r), Karis 2013";
+            img.metadata["envmap:level"] = std::to_string(k);
+            img.metadata["envmap:levels"] = std::to_string(n);
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "%.6g", r);
+            img.metadata["envmap:roughness"] = buf;
+            img.metadata["envmap:roughnessMapping"] = "linear: level / (levels - 1); alpha = r^2";
+            img.metadata["Software"] = "envmap prefilter";
+            FileOptions fo = o;
+            fo.output = expandPattern(o.output, "level", std::to_string(k));
+            writeOutput(img, fo, src.info.type, src.integerFile(), o.toneMap, level0.kind);
+            for (const std::string& f : outputFiles(fo.output, level0.kind)) written.push_back(f);
+        }
+    } catch (...) {
+        std::error_code ec;
+        for (const std::string& f : written) std::filesystem::remove(f, ec);
+        throw;
+    }
+    rep.secondsWrite = detail::secondsSince(t2);
+    rep.outputs = paths;
+    return rep;
+}
+
+void writeBrdfLut(const std::string& path, int size, int samples, const WriteOptions& write) {
+    Image lut = brdfLut(size, samples);
+    lut.metadata["envmap:brdfLut"] =
+        "split-sum scale A (R) and bias B (G); x = n.v, y = roughness, row 0 first; GGX "
+        "alpha = r^2, Smith k = alpha / 2, Schlick Fresnel (Karis 2013)";
+    lut.metadata["Software"] = "envmap brdf-lut";
+    WriteOptions wo = write;
+    if (wo.type == PixelType::Auto) wo.type = PixelType::Float;
+    writeImage(path, lut, wo);
+}
+
+}  // namespace envmap

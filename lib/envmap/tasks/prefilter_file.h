@@ -1,0 +1,35 @@
+// `envmap prefilter` and `envmap brdf-lut` as file tasks: a GGX-prefiltered chain of a map
+// (prefilter.h), one file per level, and the split-sum BRDF table.
+#pragma once
+
+#include <envmap/core/prefilter.h>
+#include <envmap/tasks/pipeline.h>
+
+#include <string>
+#include <vector>
+
+namespace envmap {
+
+// FileOptions::output holds "{level}", replaced by 0, 1, ... (one file per level, in
+// `layout` at size max(1, size >> level)); with one level it may be a plain file name.
+struct PrefilterFileOptions : FileOptions {
+    LayoutSpec layout = LayoutSpec::withSize(LayoutKind::Cube, 256);
+    int size = 256;
+    PrefilterOptions prefilter;
+};
+
+struct PrefilterReport {
+    Detection source;
+    std::vector<LayoutSpec> levels;
+    std::vector<double> roughness;
+    std::vector<std::string> outputs;
+    double secondsRead = 0, secondsPrefilter = 0, secondsWrite = 0;
+};
+
+// Throws Error; on failure nothing is written.
+PrefilterReport prefilterFile(const PrefilterFileOptions& options);
+
+// brdfLut(size, samples) written as a float image (R = A, G = B). Throws Error.
+void writeBrdfLut(const std::string& path, int size, int samples, const WriteOptions& write);
+
+}  // namespace envmap

@@ -1,0 +1,168 @@
+// GGX prefiltering against a brute-force sum over every source texel, on analytic skies
+// with a sun (no fireflies: the brute force has none), and the split-sum BRDF table
+// against a direct quadrature of the BRDF over the hemisphere.
+#include <envmap/analysis/environment.h>
+#include <envmap/core/prefilter.h>
+#include <envmap/core/resample.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace envmap;
+
+namespace {
+
+// The prefiltered value at n by brute force: sum over source texels t of
+// L_t Omega_t D(h_t) (n.l_t)+ / sum of Omega_t D(h_t) (n.l_t)+, h_t = normalize(n + l_t)
+// (the expectation of the sampled estimator; prefilter.h).
+std::vector<double> bruteForce(const Image& src, const Layout& L, Vec3 n, double alpha) {
+    std::vector<double> acc(src.channels, 0.0), om(src.width);
+    double wsum = 0;
+    for (int j = 0; j < src.height; ++j) {
+        L.rowSolidAngles(j, om.data());
+        for (int i = 0; i < src.width; ++i) {
+            Vec3 l;
+            if (!(om[i] > 0) || !L.direction({i + 0.5, j + 0.5}, &l)) continue;
+            const double nl = dot(n, l);
+            if (nl <= 0) continue;
+            const double w = om[i] * nl * ggxDistribution(dot(n, normalize(n + l)), alpha);
+            for (int c = 0; c < src.channels; ++c) acc[c] += w * src.at(i, j)[c];
+            wsum += w;
+        }
+    }
+    for (double& a : acc) a /= wsum;
+    return acc;
+}
+
+Environment skyWithSun(double sunRadiusDeg, float sunRadiance) {
+    Environment env;
+    env.channels = 3;
+    env.smooth = [](Vec3 d, float* out) {
+        out[0] = float(0.5 + 0.4 * d.y);
+        out[1] = float(0.6 + 0.3 * d.y + 0.1 * d.x);
+        out[2] = float(0.9 + 0.5 * d.y);
+    };
+    env.discs.push_back({normalize(Vec3{0.3, 0.6, -0.7}),
+                         sunRadiusDeg * kPi / 180,
+                         {sunRadiance, sunRadiance * 0.9f, sunRadiance * 0.8f}});
+    return env;
+}
+
+}  // namespace
+
+TEST(Prefilter, LevelsMatchTheBruteForceGgxAverage) {
+    auto from = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 64));
+    const Image src = rasterize(skyWithSun(2.0, 400), *from, 2);
+    const LayoutSpec level0 = LayoutSpec::withSize(LayoutKind::Cube, 16);
+    PrefilterOptions o;
+    o.levels = 4;
+    o.samples = 128;  // the default
+    const std::vector<Image> chain = prefilterGGX(src, *from, level0, o);
+    const auto specs = prefilterLevels(level0, 4);
+    ASSERT_EQ(chain.size(), 4u);
+    // Level 0 is the plain area-filtered map.
+    const Image plain = resample(src, *from, *makeLayout(specs[0])).image;
+    EXPECT_EQ(chain[0].pixels, plain.pixels);
+    for (int k = 1; k < 4; ++k) {
+        auto L = makeLayout(specs[k]);
+        const double alpha = std::pow(roughnessOfLevel(k, 4), 2);
+        double se = 0, sr = 0, worst = 0;
+        for (int j = 0; j < chain[k].height; ++j)
+            for (int i = 0; i < chain[k].width; ++i) {
+                Vec3 n;
+                if (!L->direction({i + 0.5, j + 0.5}, &n)) continue;
+                const auto ref = bruteForce(src, *from, n, alpha);
+                for (int c = 0; c < 3; ++c) {
+                    const double e = chain[k].at(i, j)[c] - ref[c];
+                    se += e * e, sr += ref[c] * ref[c];
+                    worst = std::max(worst, std::abs(e) / ref[c]);
+                }
+            }
+        const double rel = std::sqrt(se / sr);
+        // Measured with the default 128 samples: relative RMSE 0.09%, 0.11%, 0.21% and worst
+        // texel 0.54%, 0.60%, 1.05% for r = 1/3, 2/3, 1 (256 samples: 0.09-0.11% and
+        // 0.3-0.5%); the sun's texels are summed exactly.
+        EXPECT_LT(rel, 0.003) << "level " << k;
+        EXPECT_LT(worst, 0.013) << "level " << k;
+    }
+}
+
+TEST(Prefilter, ASmallHdrSunMakesNoFireflies) {
+    // A 0.3-degree sun of radiance 100000: a sampler that reads single texels hits it with
+    // a few samples in some texels and misses it in their neighbours (filtered importance
+    // sampling alone, tried first: 78% off at 64 samples, 35% with footprints twice as
+    // wide). Its texels are summed exactly instead: measured 1.1% off at worst.
+    auto from = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 64));
+    const Image src = rasterize(skyWithSun(0.3, 100000), *from, 2);
+    PrefilterOptions o;
+    o.levels = 3;
+    o.samples = 64;
+    const LayoutSpec level0 = LayoutSpec::withSize(LayoutKind::Cube, 8);
+    const std::vector<Image> chain = prefilterGGX(src, *from, level0, o);
+    const auto specs = prefilterLevels(level0, 3);
+    auto L = makeLayout(specs[1]);  // r = 0.5
+    double worst = 0;
+    for (int j = 0; j < chain[1].height; ++j)
+        for (int i = 0; i < chain[1].width; ++i) {
+            Vec3 n;
+            if (!L->direction({i + 0.5, j + 0.5}, &n)) continue;
+            const auto ref = bruteForce(src, *from, n, 0.25);
+            worst = std::max(worst, std::abs(chain[1].at(i, j)[0] - ref[0]) / ref[0]);
+        }
+    EXPECT_LT(worst, 0.02);
+}
+
+TEST(Prefilter, AConstantSkyStaysConstantAtEveryLevel) {
+    auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 32));
+    Image src(64, 32, 3);
+    for (float& v : src.pixels) v = 3.0f;
+    const std::vector<Image> chain =
+        prefilterGGX(src, *from, LayoutSpec::withSize(LayoutKind::Cube, 8), {});
+    ASSERT_EQ(chain.size(), 4u);  // 8, 4, 2, 1
+    const auto specs = prefilterLevels(LayoutSpec::withSize(LayoutKind::Cube, 8), 4);
+    for (size_t k = 0; k < chain.size(); ++k) {
+        auto L = makeLayout(specs[k]);
+        for (int j = 0; j < chain[k].height; ++j)
+            for (int i = 0; i < chain[k].width; ++i)
+                if (L->inside({i + 0.5, j + 0.5}))
+                    EXPECT_NEAR(chain[k].at(i, j)[0], 3.0f, 3e-3) << k << " " << i << " " << j;
+    }
+}
+
+TEST(BrdfLut, MatchesADirectQuadratureOfTheSpecularBrdf) {
+    // A and B by a (theta, phi) midpoint quadrature of D G Fc-weights over the hemisphere
+    // of l: the specular integral of f = D G F / (4 (n.l)(n.v)) times n.l, split by
+    // Schlick's F = F0 (1 - Fc) + Fc into A (F0's factor) and B.
+    const int size = 16;
+    const Image lut = brdfLut(size, 4096);
+    for (int j : {5, 9, 15})
+        for (int i : {1, 7, 15}) {
+            const double nv = (i + 0.5) / size, r = (j + 0.5) / size, alpha = r * r, k = alpha / 2;
+            const Vec3 n{0, 0, 1}, v{std::sqrt(1 - nv * nv), 0, nv};
+            double A = 0, B = 0;
+            const int nt = 1200, np = 600;
+            for (int a = 0; a < nt; ++a) {
+                const double th = (a + 0.5) / nt * kPi / 2;
+                for (int b = 0; b < np; ++b) {
+                    const double ph = (b + 0.5) / np * 2 * kPi;
+                    const Vec3 l{std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph),
+                                 std::cos(th)};
+                    const double dw = std::sin(th) * (kPi / 2 / nt) * (2 * kPi / np);
+                    const Vec3 h = normalize(v + l);
+                    const double nl = l.z, vh = dot(v, h);
+                    const double G = (nv / (nv * (1 - k) + k)) * (nl / (nl * (1 - k) + k));
+                    const double f = ggxDistribution(dot(n, h), alpha) * G / (4 * nl * nv);
+                    const double fc = std::pow(1 - vh, 5);
+                    A += f * (1 - fc) * nl * dw;
+                    B += f * fc * nl * dw;
+                }
+            }
+            // Measured: within 0.0045 (4096 Hammersley samples against the quadrature, worst
+            // at grazing n.v and high roughness).
+            EXPECT_NEAR(lut.at(i, j)[0], A, 0.006) << "n.v " << nv << " r " << r;
+            EXPECT_NEAR(lut.at(i, j)[1], B, 0.006) << "n.v " << nv << " r " << r;
+        }
+    // A mirror-like surface seen head-on reflects everything: A + B -> 1.
+    const Image fine = brdfLut(64, 1024);
+    EXPECT_NEAR(fine.at(63, 0)[0] + fine.at(63, 0)[1], 1.0, 0.02);
+}

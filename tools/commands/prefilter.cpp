@@ -1,0 +1,103 @@
+// envmap prefilter: a GGX-prefiltered mip chain, one file per level (prefilterFile);
+// envmap brdf-lut: the split-sum BRDF table (writeBrdfLut).
+#include <envmap/frontend/convert_args.h>
+#include <envmap/tasks/prefilter_file.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "../cli.h"
+
+namespace envmap::cli {
+namespace {
+
+struct Args : FileArgs {
+    int size = 256, levels = 0, samples = 128;
+    std::string layout = "cube", convention, arrangement, roughnessMap = "linear";
+    Printing print;
+};
+
+int run(const Args& a) {
+    PrefilterFileOptions o;
+    toFileOptions(a, &o);
+    attach(o.write);
+    o.layout.kind = parseOption<LayoutKind>("--layout", a.layout, parseLayoutName, layoutNames());
+    const PresetChoice preset = parsePreset(a.convention, a.arrangement);
+    o.layout.convention = preset.convention;
+    o.layout.arrangement = preset.arrangement;
+    if (a.size < 1) throw Error(ErrorKind::Usage, "--size must be positive");
+    if (a.levels < 0) throw Error(ErrorKind::Usage, "--levels must be positive (0: all)");
+    if (a.samples < 1) throw Error(ErrorKind::Usage, "--samples must be positive");
+    if (a.roughnessMap != "linear")
+        throw Error(ErrorKind::Usage,
+                    "--roughness-map: unknown value '" + a.roughnessMap + "' (one of: linear)");
+    o.size = a.size;
+    o.prefilter.levels = a.levels;
+    o.prefilter.samples = a.samples;
+    o.prefilter.threads = a.threads;
+    const PrefilterReport r = prefilterFile(o);
+    if (a.print.quiet) return 0;
+    if (a.print.verbose) {
+        std::printf("%s: %s [%s]\n", a.input.c_str(), r.source.spec.describe().c_str(),
+                    r.source.reason.c_str());
+        for (size_t k = 0; k < r.levels.size(); ++k)
+            std::printf("  level %zu: %s, roughness %.4g\n", k, r.levels[k].describe().c_str(),
+                        r.roughness[k]);
+        std::printf("  read %.3f s, prefilter %.3f s, write %.3f s\n", r.secondsRead,
+                    r.secondsPrefilter, r.secondsWrite);
+    }
+    for (const auto& f : r.outputs) std::printf("%s\n", f.c_str());
+    return 0;
+}
+
+}  // namespace
+
+void addPrefilter(CLI::App& app, Commands& commands) {
+    auto a = std::make_shared<Args>();
+    auto* c = app.add_subcommand(
+        "prefilter",
+        "GGX-prefiltered radiance for image-based lighting: level k convolved for roughness "
+        "k / (levels - 1), one file per level");
+    addFileOptions(c, *a,
+                   {"environment map, any layout",
+                    "output name with {level} (0 = sharpest), e.g. sky_{level}.exr",
+                    "8/16-bit outputs: none (default), clamp, reinhard, filmic"});
+    c->add_option("--size", a->size, "level 0's size (cube face side; default 256)");
+    c->add_option("--levels", a->levels, "levels (default: down to 1 texel)");
+    c->add_option("--samples", a->samples, "importance samples per texel (default 128)");
+    c->add_option("--roughness-map", a->roughnessMap,
+                  "roughness of level k: linear (k / (levels - 1), the default)");
+    c->add_option("--layout", a->layout, "layout of the levels (default cube)");
+    c->add_option("--convention", a->convention, "output convention (default gl)");
+    c->add_option("--arrangement", a->arrangement, "cube arrangement (default hcross)");
+    addPrintingFlags(c, a->print, "print the levels, their roughness and timings");
+    commands.push_back({c, [a] { return run(*a); }});
+
+    struct LutArgs {
+        std::string output;
+        int size = 128, samples = 1024;
+        bool force = false, quiet = false;
+    };
+    auto l = std::make_shared<LutArgs>();
+    auto* lc = app.add_subcommand(
+        "brdf-lut",
+        "the split-sum BRDF table: scale (R) and bias (G) of F0, per n.v and roughness");
+    lc->add_option("OUTPUT", l->output, "output image (float EXR recommended)")->required();
+    lc->add_option("--size", l->size, "side of the table (default 128)");
+    lc->add_option("--samples", l->samples, "importance samples per texel (default 1024)");
+    lc->add_flag("--force", l->force, "replace an existing output");
+    lc->add_flag("-q,--quiet", l->quiet, "print nothing but errors");
+    commands.push_back({lc, [l] {
+                            if (l->size < 1 || l->samples < 1)
+                                throw Error(ErrorKind::Usage,
+                                            "--size and --samples must be positive");
+                            WriteOptions wo;
+                            wo.overwrite = l->force;
+                            attach(wo);
+                            writeBrdfLut(l->output, l->size, l->samples, wo);
+                            if (!l->quiet) std::printf("%s\n", l->output.c_str());
+                            return 0;
+                        }});
+}
+
+}  // namespace envmap::cli
