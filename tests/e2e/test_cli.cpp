@@ -452,7 +452,9 @@ TEST(Cli, PrefilterWritesOneTaggedFilePerLevel) {
         auto L = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 16 >> k));
         for (int j = 0; j < img.height; ++j)
             for (int i = 0; i < img.width; ++i)
-                if (L->inside({i + 0.5, j + 0.5})) ASSERT_NEAR(img.at(i, j)[0], 0.75f, 3e-3) << f;
+                if (L->inside({i + 0.5, j + 0.5})) {
+                    ASSERT_NEAR(img.at(i, j)[0], 0.75f, 3e-3) << f;
+                }
     }
     EXPECT_EQ(run("prefilter " + w / "constant.exr" + " " + w / "one.exr --size 16").code, 2);
     EXPECT_FALSE(fs::exists(w / "one.exr"));

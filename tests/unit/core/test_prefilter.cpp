@@ -124,8 +124,9 @@ TEST(Prefilter, AConstantSkyStaysConstantAtEveryLevel) {
         auto L = makeLayout(specs[k]);
         for (int j = 0; j < chain[k].height; ++j)
             for (int i = 0; i < chain[k].width; ++i)
-                if (L->inside({i + 0.5, j + 0.5}))
+                if (L->inside({i + 0.5, j + 0.5})) {
                     EXPECT_NEAR(chain[k].at(i, j)[0], 3.0f, 3e-3) << k << " " << i << " " << j;
+                }
     }
 }
 
