@@ -174,9 +174,9 @@ std::vector<Image> prefilterGGX(const Image& src, const Layout& from, const Layo
                     // for 1 / (M pdf) steradians: a square footprint of that area.
                     const double pdf = std::max(ggxDistribution(nh, alpha) / 4, 1e-12);
                     const double side = std::sqrt(std::min(4 * kPi, 1.0 / (M * pdf)));
-                    Vec3 lt, lb;
-                    basis(normalize(l), &lt, &lb);
-                    env.sample(normalize(l), side * lt, side * lb, value.data());
+                    Vec3 lt, lb;  // l is unit: the reflection of unit n about unit h
+                    basis(l, &lt, &lb);
+                    env.sample(l, side * lt, side * lb, value.data());
                     for (int c = 0; c < nc; ++c) acc[c] += nl * value[c];
                     wsum += nl;
                 }
