@@ -6,7 +6,8 @@
 #   install-deps.sh --tests   that, plus what the test suite and benchmarks need: GoogleTest,
 #                             Google Benchmark, and the real peers the tests run (chromium,
 #                             Blender, ffmpeg, OpenImageIO's and OpenEXR's command-line tools,
-#                             and a single-node SLURM: slurmctld, slurmd, the client, munge)
+#                             a single-node SLURM: slurmctld, slurmd, the client, munge;
+#                             Node.js and npm for the engine tests' npm packages)
 #
 # openimageio-tools is in the first group although envmap runs none of its programs:
 # Debian's OpenImageIO CMake config imports their targets (OpenImageIO::iconvert, ...) and
@@ -39,6 +40,9 @@ with_recommends=()
 if ((want_tests)); then
     mapfile -t -O "${#plain[@]}" plain < <(missing "${tests[@]}")
     mapfile -t with_recommends < <(missing "${peers[@]}")
+    # Node.js and npm for the engine tests' npm packages (tests/engine): Debian's, unless the
+    # machine has a Node.js with its npm already (a package named otherwise, like NodeSource's).
+    command -v npm >/dev/null || plain+=(nodejs npm)
 fi
 ((${#plain[@]} + ${#with_recommends[@]})) || exit 0
 

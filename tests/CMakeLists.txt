@@ -70,3 +70,20 @@ add_test(NAME Slurm.ArraysRequeueKillAndMerge
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh $<TARGET_FILE:envmap>)
 set_tests_properties(Slurm.ArraysRequeueKillAndMerge PROPERTIES
   SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 900)
+
+# Texture files (KTX2, DDS) read by readers envmap did not write, and a real engine
+# (three.js in Debian's chromium): npm packages pinned by tests/engine/package-lock.json,
+# installed into the build folder by the fixture (a no-op once installed). Skipped (77)
+# without node and npm unless ENVMAP_REQUIRE_PEERS=1 (scripts/install-deps.sh --tests
+# installs them).
+set(ENVMAP_JS_DIR ${CMAKE_BINARY_DIR}/js)
+add_test(NAME Engine.InstallPackages
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engine/run_if_node.sh
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/engine/install_packages.sh ${ENVMAP_JS_DIR})
+set_tests_properties(Engine.InstallPackages PROPERTIES
+  FIXTURES_SETUP engine_js SKIP_RETURN_CODE 77 TIMEOUT 600)
+add_test(NAME Engine.TexturesReadByIndependentReaders
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engine/run_if_node.sh
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_textures.sh $<TARGET_FILE:envmap> ${ENVMAP_JS_DIR})
+set_tests_properties(Engine.TexturesReadByIndependentReaders PROPERTIES
+  FIXTURES_REQUIRED engine_js SKIP_RETURN_CODE 77 TIMEOUT 600)

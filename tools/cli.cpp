@@ -69,7 +69,9 @@ void addFileOptions(CLI::App* c, FileArgs& a, const FileOptionsHelp& h) {
     c->add_option("--exposure", a.exposure, "exposure change in stops");
     c->add_option("--filter", a.filter, "area (default), gaussian, bilinear, nearest");
     c->add_option("--threads", a.threads, "worker threads (default: all cores)");
-    c->add_option("--format", a.format, "output pixel type: auto, half, float, uint8, uint16");
+    c->add_option("--format", a.format,
+                  "output pixel type: auto, half, float, uint8, uint16; for .ktx2 / .dds: "
+                  "auto, rgba16f (half), rgba32f (float), b10g11r11, e5b9g9r9");
     c->add_option("--compression", a.compression,
                   "EXR compression: none, zip, zips, piz, rle, pxr24, b44, dwaa, dwab");
     c->add_option("--tonemap", a.toneMap, h.toneMap);

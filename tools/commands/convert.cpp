@@ -31,7 +31,9 @@ int run(LayoutKind to, const Args& a) {
         j["detected_by"] = r.source.reason;
         j["to"] = r.target.describe();
         j["outputs"] = r.outputs;
-        j["output_type"] = pixelTypeName(r.outputType);
+        j["output_type"] =
+            r.mipLevels ? texelFormatName(r.texelFormat) : pixelTypeName(r.outputType);
+        if (r.mipLevels) j["mip_levels"] = r.mipLevels;
         j["flux_in"] = r.fluxIn;
         j["flux_out"] = r.fluxOut;
         j["relative_flux_difference"] = r.relativeFluxDifference;
@@ -51,7 +53,11 @@ int run(LayoutKind to, const Args& a) {
     if (a.print.verbose) {
         std::printf("%s: %s [%s]\n", a.input.c_str(), r.source.spec.describe().c_str(),
                     r.source.reason.c_str());
-        std::printf("  -> %s, %s\n", r.target.describe().c_str(), pixelTypeName(r.outputType));
+        if (r.mipLevels)
+            std::printf("  -> %s, %s, %d mip levels\n", r.target.describe().c_str(),
+                        texelFormatName(r.texelFormat), r.mipLevels);
+        else
+            std::printf("  -> %s, %s\n", r.target.describe().c_str(), pixelTypeName(r.outputType));
         std::printf("  flux difference %.3e (relative, worst channel)\n", r.relativeFluxDifference);
         std::printf("  read %.3f s, resample %.3f s, write %.3f s\n", r.secondsRead,
                     r.secondsResample, r.secondsWrite);

@@ -58,10 +58,12 @@ void addPrefilter(CLI::App& app, Commands& commands) {
         "prefilter",
         "GGX-prefiltered radiance for image-based lighting: level k convolved for roughness "
         "k / (levels - 1), one file per level");
-    addFileOptions(c, *a,
-                   {"environment map, any layout",
-                    "output name with {level} (0 = sharpest), e.g. sky_{level}.exr",
-                    "8/16-bit outputs: none (default), clamp, reinhard, filmic"});
+    addFileOptions(
+        c, *a,
+        {"environment map, any layout",
+         "output name with {level} (0 = sharpest), e.g. sky_{level}.exr, or one .ktx2 / .dds "
+         "texture holding the chain as its mip levels",
+         "8/16-bit outputs: none (default), clamp, reinhard, filmic"});
     c->add_option("--size", a->size, "level 0's size (cube face side; default 256)");
     c->add_option("--levels", a->levels, "levels (default: down to 1 texel)");
     c->add_option("--samples", a->samples, "importance samples per texel (default 128)");

@@ -139,4 +139,17 @@ void Pyramid::nearest(Vec3 d, float* out) const {
     for (int c = 0; c < level0_->channels; ++c) out[c] = s[c];
 }
 
+std::vector<Image> mipChain(const Image& level0, const Layout& layout, int maxLevels) {
+    std::vector<Image> chain{level0};
+    const Pyramid pyramid(level0, layout);
+    for (int k = 1; k < pyramid.levels() && (maxLevels <= 0 || k < maxLevels); ++k) {
+        const Image& img = pyramid.image(k);
+        if (img.width != std::max(1, level0.width >> k) ||
+            img.height != std::max(1, level0.height >> k))
+            break;
+        chain.push_back(img);
+    }
+    return chain;
+}
+
 }  // namespace envmap

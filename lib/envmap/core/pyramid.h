@@ -90,4 +90,10 @@ class Pyramid {
     std::vector<double> flux_;
 };
 
+// A texture's mip chain: level 0 (copied) and the pyramid's reductions while each halves
+// the one above exactly (width max(1, w >> k), height max(1, h >> k)), at most `maxLevels`
+// in all (0: as many as there are). Every level is the exact solid-angle average of the
+// level-0 texels it covers.
+std::vector<Image> mipChain(const Image& level0, const Layout& layout, int maxLevels = 0);
+
 }  // namespace envmap

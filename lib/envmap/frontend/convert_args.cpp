@@ -1,5 +1,5 @@
-#include <envmap/frontend/convert_args.h>
 #include <envmap/core/error.h>
+#include <envmap/frontend/convert_args.h>
 
 #include <cmath>
 #include <sstream>
@@ -120,8 +120,18 @@ void toFileOptions(const FileArgs& a, FileOptions* f, const std::string& p) {
     o.colourspaceIn = a.colourIn;
     o.colourspaceOut = a.colourOut;
     o.ocioConfig = a.ocioConfig;
-    o.write.type =
-        parseOrThrow<PixelType>(p + "format", a.format, parsePixelType, pixelTypeNames());
+    // One vocabulary for both kinds of output: pixel types for image files, texel formats
+    // for .ktx2 / .dds (where half and float name rgba16f and rgba32f).
+    if (isTextureOutput(a.output)) {
+        o.texelFormat =
+            parseOrThrow<TexelFormat>(p + "format", a.format, parseTexelFormat, texelFormatNames());
+    } else {
+        if (parseTexelFormat(a.format) && !parsePixelType(a.format))
+            throw Error(ErrorKind::Usage, p + "format " + a.format +
+                                              " is a texel format, for .ktx2 / .dds outputs only");
+        o.write.type =
+            parseOrThrow<PixelType>(p + "format", a.format, parsePixelType, pixelTypeNames());
+    }
     o.write.compression = a.compression;
     o.write.overwrite = a.force;
     if (!a.toneMap.empty())

@@ -1,11 +1,11 @@
 // The `envmap analyze` task: what to analyze, which pictures and report to write.
 #include <envmap/analysis/analysis.h>
-#include <envmap/tasks/pipeline.h>
-#include <envmap/tasks/analyze.h>
-#include <envmap/core/error.h>
 #include <envmap/analysis/heatmap.h>
-#include <envmap/io/image_io.h>
 #include <envmap/analysis/report.h>
+#include <envmap/core/error.h>
+#include <envmap/io/image_io.h>
+#include <envmap/tasks/analyze.h>
+#include <envmap/tasks/pipeline.h>
 
 #include <filesystem>
 
@@ -39,7 +39,8 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
     }
     if (o.subject.empty()) {
         if (o.reportDir.empty())
-            throw Error(ErrorKind::Usage, "analyze needs a subject (a layout name or a file) or a report folder");
+            throw Error(ErrorKind::Usage,
+                        "analyze needs a subject (a layout name or a file) or a report folder");
         return r;
     }
     LayoutSpec spec;

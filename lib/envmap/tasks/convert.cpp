@@ -1,4 +1,5 @@
 #include <envmap/core/error.h>
+#include <envmap/core/pyramid.h>
 #include <envmap/core/stopwatch.h>
 #include <envmap/tasks/convert.h>
 
@@ -47,6 +48,8 @@ ConvertReport convertFile(const ConvertOptions& o) {
         ts.arrangement = CubeArrangement::HStrip;
     ts.convention = o.toConvention.value_or(
         o.to == LayoutKind::Cube ? defaultConvention(ts.arrangement) : Convention::GL);
+    const bool texture = isTextureOutput(o.output);
+    if (texture) ts = textureLayout(ts, o.output);
     const int size = o.size > 0 ? o.size : matchingSize(*from, o.to);
     {
         LayoutSpec sized = LayoutSpec::withSize(ts.kind, size, ts.convention, ts.arrangement);
@@ -69,7 +72,14 @@ ConvertReport convertFile(const ConvertOptions& o) {
     tagLayout(out, ts);
     for (const auto& [k, v] : o.metadata) out.metadata[k] = v;
     auto t2 = std::chrono::steady_clock::now();
-    rep.outputType = writeOutput(out, o, src.info.type, src.integerFile(), o.toneMap, o.to);
+    if (texture) {
+        // Engines sample a texture with trilinear filtering: give them the full chain.
+        std::vector<Image> levels = mipChain(out, *to);
+        rep.mipLevels = static_cast<int>(levels.size());
+        rep.texelFormat = writeTextureOutput(levels, o, o.to);
+    } else {
+        rep.outputType = writeOutput(out, o, src.info.type, src.integerFile(), o.toneMap, o.to);
+    }
     rep.secondsWrite = detail::secondsSince(t2);
     rep.outputs = outputs;
     return rep;

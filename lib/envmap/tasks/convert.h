@@ -35,6 +35,9 @@ struct ConvertReport {
     std::vector<double> fluxIn, fluxOut;
     double relativeFluxDifference = 0;
     PixelType outputType = PixelType::Float;
+    // A .ktx2 / .dds output: its texel format and mip levels (0 for image files).
+    TexelFormat texelFormat = TexelFormat::Auto;
+    int mipLevels = 0;
     double secondsRead = 0, secondsResample = 0, secondsWrite = 0;
 };
 

@@ -1,6 +1,6 @@
-#include <envmap/tasks/pipeline.h>
 #include <envmap/core/flux.h>
 #include <envmap/tasks/info.h>
+#include <envmap/tasks/pipeline.h>
 
 #include <cmath>
 #include <limits>

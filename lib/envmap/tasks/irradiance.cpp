@@ -11,8 +11,14 @@ namespace envmap {
 IrradianceReport irradianceFile(const IrradianceOptions& o) {
     if (o.order < 1 || o.order > kMaxShOrder)
         throw Error(ErrorKind::Usage, "the order must be 1 to " + std::to_string(kMaxShOrder));
-    const LayoutSpec mapSpec = LayoutSpec::withSize(
-        o.mapLayout.kind, o.mapSize, o.mapLayout.convention, o.mapLayout.arrangement);
+    LayoutSpec mapSpec = LayoutSpec::withSize(o.mapLayout.kind, o.mapSize, o.mapLayout.convention,
+                                              o.mapLayout.arrangement);
+    const bool texture = !o.output.empty() && isTextureOutput(o.output);
+    if (texture) {
+        mapSpec = textureLayout(mapSpec, o.output);
+        mapSpec =
+            LayoutSpec::withSize(mapSpec.kind, o.mapSize, mapSpec.convention, mapSpec.arrangement);
+    }
     std::vector<std::string> outputs;
     if (!o.output.empty()) outputs = outputFiles(o.output, mapSpec.kind);
     if (!o.json.empty()) outputs.push_back(o.json);
@@ -46,7 +52,12 @@ IrradianceReport irradianceFile(const IrradianceOptions& o) {
         img.metadata["envmap:quantity"] = "irradiance/pi";
         img.metadata["envmap:shOrder"] = std::to_string(o.order);
         img.metadata["Software"] = "envmap irradiance";
-        writeOutput(img, o, PixelType::Float, src.integerFile(), o.toneMap, mapSpec.kind);
+        if (texture) {
+            std::vector<Image> levels{std::move(img)};
+            writeTextureOutput(levels, o, mapSpec.kind);
+        } else {
+            writeOutput(img, o, PixelType::Float, src.integerFile(), o.toneMap, mapSpec.kind);
+        }
     }
     if (!o.json.empty()) {
         WriteOptions wo = o.write;

@@ -142,4 +142,46 @@ PixelType writeOutput(Image& out, const FileOptions& o, PixelType sourceType, bo
     return type;
 }
 
+bool isTextureOutput(const std::string& path) {
+    return textureContainerOf(path).has_value();
+}
+
+LayoutSpec textureLayout(const LayoutSpec& spec, const std::string& path) {
+    LayoutSpec t = spec;
+    if (isFacePattern(path) || isHalfPattern(path))
+        throw Error(ErrorKind::Usage, path +
+                                          ": a texture file holds every face in one file; "
+                                          "drop {face} / {half}");
+    if (t.kind == LayoutKind::Cube) {
+        if (t.convention != Convention::GL && t.convention != Convention::FFmpeg)
+            throw Error(ErrorKind::Usage,
+                        path + ": a texture file's cube faces are OpenGL's (the gl preset); " +
+                            conventionName(t.convention) + " faces would be read mirrored");
+        t.arrangement = CubeArrangement::HStrip;
+    }
+    if (t.edgeSampled())
+        throw Error(ErrorKind::Usage, path + ": a texture file cannot hold the edge-sampled " +
+                                          conventionName(t.convention) + " layout");
+    return t;
+}
+
+TexelFormat writeTextureOutput(std::vector<Image>& levels, const FileOptions& o, LayoutKind kind) {
+    if (levels.empty()) throw Error(ErrorKind::Usage, o.output + ": no level to write");
+    WriteOptions wo = o.write;
+    wo.type = PixelType::Float;  // a texture holds linear floats: no sRGB, no tone map
+    for (Image& img : levels)
+        encodeOutputColour(img, o.output, wo, o.colourspaceOut, o.ocioConfig, false, std::nullopt);
+    GpuTexture t;
+    if (kind == LayoutKind::Cube) {
+        t = cubeTextureFromStrips(levels);
+    } else {
+        for (Image& img : levels) t.levels.push_back({img});
+    }
+    for (const auto& [k, v] : levels[0].metadata)
+        if (k.rfind("envmap:", 0) == 0) t.metadata[k] = v;
+    const TexelFormat f = resolveTexelFormat(o.texelFormat, t);
+    writeTexture(o.output, t, f, wo);
+    return f;
+}
+
 }  // namespace envmap

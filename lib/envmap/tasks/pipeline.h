@@ -9,6 +9,7 @@
 #include <envmap/core/non_finite.h>
 #include <envmap/core/tonemap.h>
 #include <envmap/io/detect.h>
+#include <envmap/io/gpu_texture.h>
 #include <envmap/io/image_io.h>
 
 #include <optional>
@@ -33,6 +34,7 @@ struct FileOptions {
     // default.
     std::optional<ToneMap> toneMap;
     WriteOptions write;
+    TexelFormat texelFormat = TexelFormat::Auto;  // for .ktx2 / .dds outputs
     size_t maxBytes = 0;  // memory budget for one decoded image (0: defaultMemoryBudget())
 };
 
@@ -87,5 +89,22 @@ PixelType encodeOutputColour(Image& out, const std::string& path, const WriteOpt
 PixelType writeOutput(Image& out, const FileOptions& options, PixelType sourceType,
                       bool integerInput, std::optional<ToneMap> toneMap,
                       std::optional<LayoutKind> layout);
+
+// --- GPU texture outputs (.ktx2, .dds: gpu_texture.h) ---
+bool isTextureOutput(const std::string& path);
+
+// The layout a texture file holds a map of `spec` in: a cube as the gl preset's OpenGL
+// faces (kept as an hstrip in memory, written face by face), any other layout as one 2D
+// image. Throws Error(Usage) for what a texture cannot hold: a cube preset whose faces are
+// not OpenGL's (engines sample them with the OpenGL / Direct3D face table), an edge-sampled
+// layout, a {face} / {half} pattern.
+LayoutSpec textureLayout(const LayoutSpec& spec, const std::string& path);
+
+// Writes `levels` (level 0 first, each in textureLayout's layout at half the size of the one
+// above) to options.output as one texture file, with level 0's "envmap:" metadata (KTX2).
+// Colour: to colourspaceOut when given, else scene-linear as computed. Returns the texel
+// format written.
+TexelFormat writeTextureOutput(std::vector<Image>& levels, const FileOptions& options,
+                               LayoutKind kind);
 
 }  // namespace envmap

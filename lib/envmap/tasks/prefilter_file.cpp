@@ -11,17 +11,26 @@ namespace envmap {
 PrefilterReport prefilterFile(const PrefilterFileOptions& o) {
     PrefilterReport rep;
     if (o.size < 1) throw Error(ErrorKind::Usage, "the size must be positive");
-    const LayoutSpec level0 =
+    const bool texture = isTextureOutput(o.output);
+    LayoutSpec level0 =
         LayoutSpec::withSize(o.layout.kind, o.size, o.layout.convention, o.layout.arrangement);
+    if (texture) {
+        level0 = textureLayout(level0, o.output);
+        level0 = LayoutSpec::withSize(level0.kind, o.size, level0.convention, level0.arrangement);
+    }
     rep.levels = prefilterLevels(level0, o.prefilter.levels);
     const int n = static_cast<int>(rep.levels.size());
-    if (n > 1 && o.output.find("{level}") == std::string::npos)
+    if (texture && o.output.find("{level}") != std::string::npos)
+        throw Error(ErrorKind::Usage,
+                    o.output + ": a texture file holds every level; drop {level}");
+    if (!texture && n > 1 && o.output.find("{level}") == std::string::npos)
         throw Error(ErrorKind::Usage, o.output + ": " + std::to_string(n) +
                                           " levels need {level} in the output name");
     std::vector<std::string> paths;
     for (int k = 0; k < n; ++k) {
         const std::string path = expandPattern(o.output, "level", std::to_string(k));
-        for (const std::string& f : outputFiles(path, level0.kind)) paths.push_back(f);
+        if (!texture || k == 0)
+            for (const std::string& f : outputFiles(path, level0.kind)) paths.push_back(f);
         checkImageBudget(rep.levels[k].width, rep.levels[k].height, 4, o.maxBytes);
     }
     checkOutputPaths(paths, o.input, o.write.overwrite);
@@ -39,21 +48,36 @@ PrefilterReport prefilterFile(const PrefilterFileOptions& o) {
     // Each file is written atomically; if a level fails, the levels this call wrote before
     // it are removed, so a failure never leaves part of a chain.
     auto t2 = std::chrono::steady_clock::now();
+    std::string roughnessList;
+    for (int k = 0; k < n; ++k) {
+        Image& img = chain[k];
+        const double r = roughnessOfLevel(k, n);
+        rep.roughness.push_back(r);
+        tagLayout(img, rep.levels[k]);
+        img.metadata["envmap:prefilter"] = "ggx split-sum (n = v = r), Karis 2013";
+        img.metadata["envmap:level"] = std::to_string(k);
+        img.metadata["envmap:levels"] = std::to_string(n);
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.6g", r);
+        img.metadata["envmap:roughness"] = buf;
+        roughnessList += (k ? "," : "") + std::string(buf);
+        img.metadata["envmap:roughnessMapping"] = "linear: level / (levels - 1); alpha = r^2";
+        img.metadata["Software"] = "envmap prefilter";
+    }
+    if (texture) {
+        // One file: the per-level attributes become the chain's (KTX2 key/value data).
+        chain[0].metadata.erase("envmap:level");
+        chain[0].metadata.erase("envmap:roughness");
+        chain[0].metadata["envmap:roughnessPerLevel"] = roughnessList;
+        rep.texelFormat = writeTextureOutput(chain, o, level0.kind);
+        rep.secondsWrite = detail::secondsSince(t2);
+        rep.outputs = paths;
+        return rep;
+    }
     std::vector<std::string> written;
     try {
         for (int k = 0; k < n; ++k) {
             Image& img = chain[k];
-            const double r = roughnessOfLevel(k, n);
-            rep.roughness.push_back(r);
-            tagLayout(img, rep.levels[k]);
-            img.metadata["envmap:prefilter"] = "ggx split-sum (n = v = r), Karis 2013";
-            img.metadata["envmap:level"] = std::to_string(k);
-            img.metadata["envmap:levels"] = std::to_string(n);
-            char buf[32];
-            std::snprintf(buf, sizeof buf, "%.6g", r);
-            img.metadata["envmap:roughness"] = buf;
-            img.metadata["envmap:roughnessMapping"] = "linear: level / (levels - 1); alpha = r^2";
-            img.metadata["Software"] = "envmap prefilter";
             FileOptions fo = o;
             fo.output = expandPattern(o.output, "level", std::to_string(k));
             writeOutput(img, fo, src.info.type, src.integerFile(), o.toneMap, level0.kind);

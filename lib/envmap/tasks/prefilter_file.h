@@ -11,7 +11,8 @@
 namespace envmap {
 
 // FileOptions::output holds "{level}", replaced by 0, 1, ... (one file per level, in
-// `layout` at size max(1, size >> level)); with one level it may be a plain file name.
+// `layout` at size max(1, size >> level)); with one level it may be a plain file name. A
+// .ktx2 / .dds output is one texture file holding every level as its mip chain.
 struct PrefilterFileOptions : FileOptions {
     LayoutSpec layout = LayoutSpec::withSize(LayoutKind::Cube, 256);
     int size = 256;
@@ -23,6 +24,7 @@ struct PrefilterReport {
     std::vector<LayoutSpec> levels;
     std::vector<double> roughness;
     std::vector<std::string> outputs;
+    TexelFormat texelFormat = TexelFormat::Auto;  // of a .ktx2 / .dds output
     double secondsRead = 0, secondsPrefilter = 0, secondsWrite = 0;
 };
 

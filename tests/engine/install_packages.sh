@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs the npm packages the engine tests use (package.json, versions pinned by
+# package-lock.json) into JS_DIR, from the npm registry, once per lock file: a no-op when
+# JS_DIR already holds this lock's packages. CTest runs it as the engine tests' fixture.
+#   install_packages.sh JS_DIR
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+dir="$1"
+mkdir -p "$dir"
+if [[ -d "$dir/node_modules" ]] && cmp -s "$here/package-lock.json" "$dir/.installed-lock"; then
+    exit 0
+fi
+cp "$here/package.json" "$here/package-lock.json" "$dir/"
+(cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+cp "$here/package-lock.json" "$dir/.installed-lock"
