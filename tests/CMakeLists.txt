@@ -87,3 +87,9 @@ add_test(NAME Engine.TexturesReadByIndependentReaders
           bash ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_textures.sh $<TARGET_FILE:envmap> ${ENVMAP_JS_DIR})
 set_tests_properties(Engine.TexturesReadByIndependentReaders PROPERTIES
   FIXTURES_REQUIRED engine_js SKIP_RETURN_CODE 77 TIMEOUT 600)
+add_test(NAME Engine.ThreeJsInChromium
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engine/run_if_node.sh
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_three.sh $<TARGET_FILE:envmap> ${ENVMAP_JS_DIR})
+# Alone: chromium's SwiftShader keeps both cores busy, and the e2e tests have time bounds.
+set_tests_properties(Engine.ThreeJsInChromium PROPERTIES
+  FIXTURES_REQUIRED engine_js SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 600)

@@ -28,9 +28,10 @@ std::vector<LayoutSpec> everyLayoutSpec(int n) {
                 v.push_back(LayoutSpec::withSize(
                     k, n, a == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL, a));
             v.push_back(LayoutSpec::withSize(k, n, Convention::HDRShop, CubeArrangement::VCross));
+            v.push_back(LayoutSpec::withSize(k, n, Convention::ThreeJS, CubeArrangement::HStrip));
         } else if (k == LayoutKind::LatLong) {
             for (auto c : {Convention::GL, Convention::OpenEXR, Convention::Blender,
-                           Convention::LegacyGL, Convention::LegacyZUp})
+                           Convention::ThreeJS, Convention::LegacyGL, Convention::LegacyZUp})
                 v.push_back(LayoutSpec::withSize(k, n, c));
         } else if (k == LayoutKind::MirrorBall) {
             v.push_back(LayoutSpec::withSize(k, n));

@@ -27,6 +27,7 @@ constexpr Named<Convention> kConventions[] = {
     {Convention::OpenEXR, "openexr", {"exr", "oiio", "openimageio"}},
     {Convention::Blender, "blender", {"cycles"}},
     {Convention::HDRShop, "hdrshop"},
+    {Convention::ThreeJS, "threejs", {"three", "three.js"}},
     {Convention::LegacyGL, "envmap0-gl"},
     {Convention::LegacyZUp, "envmap0-zup", {"zup", "z-up"}},
 };
@@ -205,6 +206,15 @@ Mat3 LayoutSpec::conventionFrame() const {
             if (kind == LayoutKind::Cube || kind == LayoutKind::Angular) return identity;
             throw none(std::string(layoutName(kind)) +
                        " layout (verified for HDR Shop: angular probes, cube crosses)");
+        case Convention::ThreeJS:
+            // Measured in three.js r187 in chromium (tests/engine/test_three.sh): a CubeTexture
+            // is sampled at (-x, y, z) in OpenGL's face table (flipEnvMap), the gl cube;
+            // an EquirectangularReflectionMapping texture at u = atan2(z, x) / 2pi + 1/2,
+            // v = asin(y) / pi + 1/2 (v up), the gl picture turned by yaw 90, as Blender's.
+            if (kind == LayoutKind::Cube) return mirrorX;
+            if (kind == LayoutKind::LatLong) return Mat3::rotationY(0.5 * kPi) * mirrorX;
+            throw none(std::string(layoutName(kind)) +
+                       " layout (three.js': latlong as its equirect, cube as CubeTexture)");
         case Convention::LegacyGL:
         case Convention::LegacyZUp:
             return identity;

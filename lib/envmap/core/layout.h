@@ -111,7 +111,7 @@ enum class LayoutKind {
 // Presets named after the tools whose files they read and write exactly (the table in
 // docs/conventions.md says how each was checked). GL is the default; the two envmap0
 // presets read files written by envmap 0.1, whose pictures were mirror images.
-enum class Convention { GL, FFmpeg, OpenEXR, Blender, HDRShop, LegacyGL, LegacyZUp };
+enum class Convention { GL, FFmpeg, OpenEXR, Blender, HDRShop, ThreeJS, LegacyGL, LegacyZUp };
 
 enum class CubeArrangement { HCross, VCross, HStrip, VStrip, Grid3x2, OpenEXR };
 

@@ -153,7 +153,8 @@ LayoutSpec textureLayout(const LayoutSpec& spec, const std::string& path) {
                                           ": a texture file holds every face in one file; "
                                           "drop {face} / {half}");
     if (t.kind == LayoutKind::Cube) {
-        if (t.convention != Convention::GL && t.convention != Convention::FFmpeg)
+        if (t.convention != Convention::GL && t.convention != Convention::FFmpeg &&
+            t.convention != Convention::ThreeJS)
             throw Error(ErrorKind::Usage,
                         path + ": a texture file's cube faces are OpenGL's (the gl preset); " +
                             conventionName(t.convention) + " faces would be read mirrored");

@@ -29,7 +29,7 @@ void expectRoundTrip(const std::vector<std::string>& names, Parse parse, Name na
 
 TEST(NameTable, EveryNameParsesBackToItself) {
     expectRoundTrip(layoutNames(), parseLayoutName, layoutName, 7);
-    expectRoundTrip(conventionNames(), parseConvention, conventionName, 7);
+    expectRoundTrip(conventionNames(), parseConvention, conventionName, 8);
     expectRoundTrip(arrangementNames(), parseArrangement, arrangementName, 6);
     expectRoundTrip(filterNames(), parseFilter, filterName, 4);
     expectRoundTrip(toneMapNames(), parseToneMap, toneMapName, 4);
