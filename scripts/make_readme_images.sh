@@ -79,4 +79,25 @@ if [[ -f "$wavy/WavyLinesLatLong.exr" ]]; then
     "$envmap" to-latlong "$tmp/diff.exr" "$out/wavy_difference_x16.png" --width 512 \
         --exposure 4 --format uint8 "${q[@]}"
 fi
+# Image-based lighting: a photographed sky (Poly Haven's venice_sunset_1k, CC0) prefiltered
+# into a 5-level GGX chain (roughness 0, 0.25, 0.5, 0.75, 1), each level's cross above a
+# mirror sphere lit by that level (what an engine shows at that roughness, before the
+# split sum's BRDF scale). oiiotool only assembles the tiles.
+venice="$root/../shared/maps/polyhaven/venice_sunset_1k.hdr"
+if [[ -f "$venice" ]]; then
+    "$envmap" prefilter "$venice" "$tmp/ibl_{level}.exr" --size 128 --levels 5 --format float "${q[@]}"
+    tiles=()
+    for k in 0 1 2 3 4; do
+        "$envmap" to-cube "$tmp/ibl_$k.exr" "$tmp/ibl_cross_$k.png" --size $((128 >> k)) \
+            --format uint8 --tonemap filmic --exposure -1 "${q[@]}"
+        oiiotool "$tmp/ibl_cross_$k.png" --resize:filter=box 192x144 -o "$tmp/ibl_tile_$k.png"
+        tiles+=("$tmp/ibl_tile_$k.png")
+    done
+    for k in 0 1 2 3 4; do
+        "$envmap" render "$tmp/ibl_$k.exr" "$tmp/ibl_sphere_$k.png" --object sphere --size 192x144 \
+            --eye 0,0.3,3.2 --target 0,0,0 --fov 50 --exposure -1 "${q[@]}"
+        tiles+=("$tmp/ibl_sphere_$k.png")
+    done
+    oiiotool "${tiles[@]}" --mosaic:pad=4 5x2 -o "$out/ibl_prefiltered_chain.png"
+fi
 ls -l "$out"

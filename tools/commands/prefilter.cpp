@@ -12,8 +12,8 @@ namespace envmap::cli {
 namespace {
 
 struct Args : FileArgs {
-    int size = 256, levels = 0, samples = 128;
-    std::string layout = "cube", convention, arrangement, roughnessMap = "linear";
+    int size = 256, levels = 0, samples = 128, shOrder = 3;
+    std::string layout = "cube", convention, arrangement, roughnessMap = "linear", sh;
     Printing print;
 };
 
@@ -35,6 +35,8 @@ int run(const Args& a) {
     o.prefilter.levels = a.levels;
     o.prefilter.samples = a.samples;
     o.prefilter.threads = a.threads;
+    o.shJson = a.sh;
+    o.shOrder = a.shOrder;
     const PrefilterReport r = prefilterFile(o);
     if (a.print.quiet) return 0;
     if (a.print.verbose) {
@@ -43,8 +45,8 @@ int run(const Args& a) {
         for (size_t k = 0; k < r.levels.size(); ++k)
             std::printf("  level %zu: %s, roughness %.4g\n", k, r.levels[k].describe().c_str(),
                         r.roughness[k]);
-        std::printf("  read %.3f s, prefilter %.3f s, write %.3f s\n", r.secondsRead,
-                    r.secondsPrefilter, r.secondsWrite);
+        std::printf("  read %.3f s, prefilter %.3f s, SH %.3f s, write %.3f s\n", r.secondsRead,
+                    r.secondsPrefilter, r.secondsSH, r.secondsWrite);
     }
     for (const auto& f : r.outputs) std::printf("%s\n", f.c_str());
     return 0;
@@ -67,6 +69,10 @@ void addPrefilter(CLI::App& app, Commands& commands) {
     c->add_option("--size", a->size, "level 0's size (cube face side; default 256)");
     c->add_option("--levels", a->levels, "levels (default: down to 1 texel)");
     c->add_option("--samples", a->samples, "importance samples per texel (default 128)");
+    c->add_option("--sh", a->sh,
+                  "also write level 0's spherical-harmonic coefficients and irradiance (JSON, "
+                  "as envmap irradiance --json)");
+    c->add_option("--sh-order", a->shOrder, "SH order for --sh: 1-4 (default 3: 9 coefficients)");
     c->add_option("--roughness-map", a->roughnessMap,
                   "roughness of level k: linear (k / (levels - 1), the default)");
     c->add_option("--layout", a->layout, "layout of the levels (default cube)");

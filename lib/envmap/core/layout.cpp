@@ -1,12 +1,11 @@
 #include <envmap/core/error.h>
 #include <envmap/core/layout.h>
+#include <envmap/core/layouts/factories.h>
 #include <envmap/core/name_table.h>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-
-#include <envmap/core/layouts/factories.h>
 
 namespace envmap {
 namespace {

@@ -2,6 +2,7 @@
 #include <envmap/core/lookup.h>
 #include <envmap/core/parallel.h>
 #include <envmap/core/prefilter.h>
+#include <envmap/core/pyramid.h>
 #include <envmap/core/resample.h>
 
 #include <algorithm>
@@ -65,45 +66,240 @@ double lobeWeight(double alpha) {
     return w * (kPi / 2) / n;
 }
 
-// Splits `src` into a copy without its brightest texels and those texels.
-Image splitBright(const Image& src, const Layout& L, std::vector<BrightTexel>* bright) {
+// Takes the brightest texels out of `src` (zeroed in place) into `bright`. Two passes over
+// the rows (the mean radiance, then the texels above the threshold), in parallel, with
+// per-row results combined in row order so that the split does not depend on the thread
+// count.
+void splitBright(Image& src, const Layout& L, std::vector<BrightTexel>* bright, int threads) {
     const int nc = src.channels;
-    std::vector<double> om(src.width);
+    const auto brightness = [&](int i, int j) {
+        double v = 0;
+        for (int c = 0; c < std::min(nc, 3); ++c) v = std::max(v, double(src.at(i, j)[c]));
+        return v;
+    };
+    std::vector<double> rowFlux(src.height, 0.0);
+    parallelFor(src.height, threads, [&](int j) {
+        std::vector<double> om(src.width);
+        L.rowSolidAngles(j, om.data());
+        double f = 0;
+        for (int i = 0; i < src.width; ++i) {
+            const double v = brightness(i, j);
+            if (om[i] > 0 && std::isfinite(v)) f += v * om[i];
+        }
+        rowFlux[j] = f;
+    });
     double flux = 0;
+    for (double f : rowFlux) flux += f;
+    const double threshold = kBrightFactor * flux / (4 * kPi);
     struct Candidate {
         int i, j;
-        double value, flux;
+        double flux;
     };
-    std::vector<Candidate> all;
-    for (int j = 0; j < src.height; ++j) {
-        L.rowSolidAngles(j, om.data());
-        for (int i = 0; i < src.width; ++i) {
-            if (!(om[i] > 0)) continue;
-            double v = 0;
-            for (int c = 0; c < std::min(nc, 3); ++c) v = std::max(v, double(src.at(i, j)[c]));
-            if (!std::isfinite(v)) continue;
-            flux += v * om[i];
-            all.push_back({i, j, v, v * om[i]});
-        }
-    }
-    const double threshold = kBrightFactor * flux / (4 * kPi);
+    std::vector<std::vector<Candidate>> rows(src.height);
+    if (threshold > 0)
+        parallelFor(src.height, threads, [&](int j) {
+            std::vector<double> om;
+            for (int i = 0; i < src.width; ++i) {
+                const double v = brightness(i, j);
+                if (!(v > threshold) || !std::isfinite(v)) continue;
+                if (om.empty()) {
+                    om.resize(src.width);
+                    L.rowSolidAngles(j, om.data());
+                }
+                if (om[i] > 0) rows[j].push_back({i, j, v * om[i]});
+            }
+        });
     std::vector<Candidate> chosen;
-    for (const Candidate& c : all)
-        if (c.value > threshold && threshold > 0) chosen.push_back(c);
+    for (const auto& r : rows) chosen.insert(chosen.end(), r.begin(), r.end());
     std::sort(chosen.begin(), chosen.end(), [](const Candidate& a, const Candidate& b) {
         return a.flux != b.flux ? a.flux > b.flux : (a.j != b.j ? a.j < b.j : a.i < b.i);
     });
     if (chosen.size() > kMaxBright) chosen.resize(kMaxBright);
-    Image rest = src;
     for (const Candidate& c : chosen) {
         BrightTexel b;
         L.direction({c.i + 0.5, c.j + 0.5}, &b.d);
         b.omega = L.texelSolidAngle(c.i, c.j);
         b.L.assign(src.at(c.i, c.j), src.at(c.i, c.j) + nc);
-        for (int k = 0; k < nc; ++k) rest.at(c.i, c.j)[k] = 0;
+        for (int k = 0; k < nc; ++k) src.at(c.i, c.j)[k] = 0;
         bright->push_back(std::move(b));
     }
-    return rest;
+}
+
+Image resampleTo(const Image& src, const Layout& from, const Layout& to,
+                 const ResampleOptions& ro) {
+    return resample(src, from, to, ro).image;
+}
+
+// Angular size of a layout's texel at its centre direction (+Z in its frame).
+double centreTexelAngle(const Layout& L) {
+    return std::sqrt(L.areaElement(L.position({0, 0, 1})));
+}
+
+// The face size of the cube levels >= 1 read: level 0's resolution at least, the source's
+// at most, and no finer than 256 px faces (0.35-degree texels: the narrowest lobe of a
+// 9-level chain, alpha = 1/64, spreads over about 2 degrees).
+int workCubeSize(const Layout& from, const Layout& level0) {
+    const auto faceFor = [](const Layout& L) {
+        return std::max(1, static_cast<int>(std::lround(2.0 / centreTexelAngle(L))));
+    };
+    const int size0 =
+        level0.spec().kind == LayoutKind::Cube ? level0.spec().size() : faceFor(level0);
+    return std::max(size0, std::min(faceFor(from), 256));
+}
+
+// Trilinear reads of the pyramid of the gl cube hstrip (faces +X -X +Y -Y +Z -Z side by
+// side, docs/conventions.md), the prefilter's inner loop. Each level's faces are copied
+// with a one-texel border filled from the neighbouring faces (Pyramid::bilinear at the
+// border texel's direction: the texels across the seam), so that every bilinear read is a
+// plain 2x2 read; the face and its coordinates are found once per direction with the
+// OpenGL face table inlined (checked against Layout::position in the constructor) and
+// scaled to each level.
+class StripSampler {
+  public:
+    StripSampler(const Pyramid& p, int threads)
+        : p_(p), n0_(p.layout(0).height()), nc_(p.channels()) {
+        for (Vec3 d : {Vec3{0.3, -0.2, 0.9}, Vec3{-0.8, 0.5, 0.1}, Vec3{0.1, 0.9, -0.3},
+                       Vec3{0.2, -0.7, -0.4}, Vec3{0.6, 0.1, 0.2}, Vec3{-0.1, 0.3, -0.8}}) {
+            const Vec2 a = position(normalize(d)), b = p.layout(0).position(normalize(d));
+            const Vec3 back = direction(static_cast<int>(a.x / n0_),
+                                        2 * (a.x - n0_ * std::floor(a.x / n0_)) / n0_ - 1,
+                                        2 * a.y / n0_ - 1);
+            if (std::abs(a.x - b.x) > 1e-9 * n0_ || std::abs(a.y - b.y) > 1e-9 * n0_ ||
+                length(normalize(back) - normalize(d)) > 1e-12)
+                throw Error(ErrorKind::Usage, "prefilter: the work cube is not the gl hstrip");
+        }
+        for (int k = 0; k < p.levels(); ++k) {
+            const Image& img = p.image(k);
+            const int n = img.height, m = n + 2;
+            levels_.push_back({n, std::vector<float>(static_cast<size_t>(6) * m * m * nc_)});
+            std::vector<float>& pad = levels_.back().texels;
+            parallelFor(6 * m, threads, [&](int row) {
+                const int face = row / m, j = row % m - 1;
+                for (int i = -1; i <= n; ++i) {
+                    float* out = &pad[((static_cast<size_t>(face) * m + j + 1) * m + i + 1) * nc_];
+                    const bool inI = i >= 0 && i < n, inJ = j >= 0 && j < n;
+                    if (inI && inJ) {
+                        const float* in = img.at(face * n + i, j);
+                        for (int c = 0; c < nc_; ++c) out[c] = in[c];
+                    } else if (inI || inJ) {
+                        // The texel touching this edge on the neighbouring face: the one
+                        // holding the direction just across the edge at this texel's centre.
+                        const double sc = inI ? 2 * (i + 0.5) / n - 1 : (i < 0 ? -1.0 : 1.0) * (1 + 1e-9);
+                        const double tc = inJ ? 2 * (j + 0.5) / n - 1 : (j < 0 ? -1.0 : 1.0) * (1 + 1e-9);
+                        const Vec2 q = position(normalize(direction(face, sc, tc)));
+                        const double scale = double(n) / n0_;
+                        const int qi = std::clamp(static_cast<int>(q.x * scale), 0, 6 * n - 1);
+                        const int qj = std::clamp(static_cast<int>(q.y * scale), 0, n - 1);
+                        const float* in = img.at(qi, qj);
+                        for (int c = 0; c < nc_; ++c) out[c] = in[c];
+                    }
+                }
+            });
+            // Corners: the mean of the face's corner texel and the two across its edges
+            // (three faces meet there; GPUs' seamless cube filtering does the same).
+            for (int face = 0; face < 6; ++face)
+                for (int cj : {-1, n})
+                    for (int ci : {-1, n}) {
+                        const auto at = [&](int i, int j) {
+                            return &pad[((static_cast<size_t>(face) * m + j + 1) * m + i + 1) * nc_];
+                        };
+                        const int ii = ci < 0 ? 0 : n - 1, jj = cj < 0 ? 0 : n - 1;
+                        float* out = at(ci, cj);
+                        for (int c = 0; c < nc_; ++c)
+                            out[c] = (at(ii, jj)[c] + at(ci, jj)[c] + at(ii, cj)[c]) / 3;
+                    }
+        }
+    }
+    int maxLevel() const { return static_cast<int>(levels_.size()) - 1; }
+
+    // out[channels] = the trilinear reconstruction at level `lod` (0 ... maxLevel()).
+    void read(Vec3 l, double lod, float* out, float* tmp) const {
+        const Vec2 p0 = position(l);
+        const int face = std::clamp(static_cast<int>(p0.x / n0_), 0, 5);
+        const double u = p0.x / n0_ - face, v = p0.y / n0_;  // in [0, 1] on the face
+        const int k0 = static_cast<int>(lod);
+        const float f = static_cast<float>(lod - k0);
+        bilinear(k0, l, face, u, v, out);
+        if (f > 0 && k0 < maxLevel()) {
+            bilinear(k0 + 1, l, face, u, v, tmp);
+            for (int c = 0; c < nc_; ++c) out[c] += f * (tmp[c] - out[c]);
+        }
+    }
+
+  private:
+    struct Level {
+        int n;  // face side
+        std::vector<float> texels;  // six (n + 2)^2 faces, each with its border
+    };
+
+    // Level 0's position of world direction d: the gl preset's frame (x mirrored), then the
+    // OpenGL face table: major axis ma, s = (sc / |ma| + 1) / 2, t = (tc / |ma| + 1) / 2.
+    Vec2 position(Vec3 d) const {
+        const double x = -d.x, y = d.y, z = d.z;
+        const double ax = std::abs(x), ay = std::abs(y), az = std::abs(z);
+        int face;
+        double sc, tc, ma;
+        if (ax >= ay && ax >= az) {
+            face = x > 0 ? 0 : 1, ma = ax, sc = x > 0 ? -z : z, tc = -y;
+        } else if (ay >= az) {
+            face = y > 0 ? 2 : 3, ma = ay, sc = x, tc = y > 0 ? z : -z;
+        } else {
+            face = z > 0 ? 4 : 5, ma = az, sc = z > 0 ? x : -x, tc = -y;
+        }
+        const double h = 0.5 / ma;
+        return {(face + sc * h + 0.5) * n0_, (tc * h + 0.5) * n0_};
+    }
+
+    // The (unnormalized) world direction at face coordinates (sc, tc), also beyond [-1, 1]:
+    // the face table inverted, then the frame.
+    static Vec3 direction(int face, double sc, double tc) {
+        Vec3 l;
+        switch (face) {
+            case 0: l = {1, -tc, -sc}; break;
+            case 1: l = {-1, -tc, sc}; break;
+            case 2: l = {sc, 1, tc}; break;
+            case 3: l = {sc, -1, -tc}; break;
+            case 4: l = {sc, -tc, 1}; break;
+            default: l = {-sc, -tc, -1}; break;
+        }
+        return {-l.x, l.y, l.z};
+    }
+
+    void bilinear(int k, Vec3 l, int face, double u, double v, float* out) const {
+        const Level& L = levels_[k];
+        // Faces under 16 texels: Pyramid::bilinear, which renormalizes over the texels it
+        // resolves across a seam; the border copies (corners the mean of three texels) are
+        // coarser there: measured at r = 1 from a 64-px cube, 0.28% relative RMSE against
+        // the brute force with copies down to 8-px faces, 0.16% this way.
+        if (L.n < kPaddedFrom) {
+            p_.bilinear(k, l, out);
+            return;
+        }
+        const int m = L.n + 2;
+        // Texel centres of the bordered face sit at (i + 0.5) - 1 ... in face texels.
+        const double x = u * L.n + 0.5, y = v * L.n + 0.5;  // >= 0.5 and <= n + 0.5
+        const int i0 = std::min(static_cast<int>(x), L.n), j0 = std::min(static_cast<int>(y), L.n);
+        const float fx = static_cast<float>(x - i0), fy = static_cast<float>(y - j0);
+        const float* t00 = &L.texels[((static_cast<size_t>(face) * m + j0) * m + i0) * nc_];
+        const float* t01 = t00 + static_cast<size_t>(m) * nc_;
+        for (int c = 0; c < nc_; ++c) {
+            const float top = t00[c] + fx * (t00[nc_ + c] - t00[c]);
+            const float bottom = t01[c] + fx * (t01[nc_ + c] - t01[c]);
+            out[c] = top + fy * (bottom - top);
+        }
+    }
+
+    static constexpr int kPaddedFrom = 16;
+    const Pyramid& p_;
+    const int n0_, nc_;
+    std::vector<Level> levels_;
+};
+
+// log2(m) for m in [1/sqrt(3), 1] (a unit vector's largest component), to 1e-4: ln m =
+// 2 atanh(u), u = (m - 1) / (m + 1) in [-0.27, 0], three terms of its series.
+double log2LargestComponent(double m) {
+    const double u = (m - 1) / (m + 1), u2 = u * u;
+    return 2.8853900817779268 * u * (1 + u2 * (1.0 / 3 + u2 * 0.2));
 }
 
 }  // namespace
@@ -130,65 +326,135 @@ std::vector<LayoutSpec> prefilterLevels(const LayoutSpec& level0, int levels) {
     return v;
 }
 
-std::vector<Image> prefilterGGX(const Image& src, const Layout& from, const LayoutSpec& level0,
+std::vector<Image> prefilterGGX(Image src, const Layout& from, const LayoutSpec& level0,
                                 const PrefilterOptions& o) {
     if (o.samples < 1) throw Error(ErrorKind::Usage, "samples per texel must be at least 1");
     const std::vector<LayoutSpec> specs = prefilterLevels(level0, o.levels);
     const int levels = static_cast<int>(specs.size());
-    std::vector<Image> out;
     ResampleOptions ro;
     ro.threads = o.threads;
-    out.push_back(resample(src, from, *makeLayout(specs[0]), ro).image);
-    if (levels == 1) return out;
+    auto layout0 = makeLayout(specs[0]);
+    std::vector<Image> out(1);
+    if (levels == 1) {
+        out[0] = resampleTo(src, from, *layout0, ro);
+        return out;
+    }
+    // Level 0, the area-filtered map. When the source's texels are smaller than level 0's,
+    // it is the map without its brightest texels area-filtered, plus each of them put whole
+    // into the level-0 texel that holds its direction (below): flux-exact, and sharper on a
+    // sun than the filter's kernel. Else the plain area filter of the whole source.
+    const bool minifying = centreTexelAngle(from) < centreTexelAngle(*layout0);
+    if (!minifying) out[0] = resampleTo(src, from, *layout0, ro);
 
-    // The brightest texels (a sun) are summed exactly, texel by texel, with the lobe's
-    // weight; filtered importance sampling of them would hit or miss them with a few
-    // samples (fireflies). The rest of the map is importance-sampled.
+    // The brightest source texels (a sun) are summed exactly, texel by texel, with the
+    // lobe's weight: filtered importance sampling of them would hit or miss them with a
+    // few samples (fireflies). They are taken at the source's full resolution, so that
+    // their flux and directions are exact, and out of `src`, which the rest is read from.
     std::vector<BrightTexel> bright;
-    const Image rest = splitBright(src, from, &bright);
-    const EnvironmentLookup env(rest, from, Filter::Area, 16, o.threads);
-    const int nc = src.channels, M = o.samples;
+    splitBright(src, from, &bright, o.threads);
+
+    // The rest is importance-sampled from a cube strip no finer than needed (workCubeSize):
+    // the narrowest lobe is still many of its texels wide, and lookups in a small cube cost
+    // a fraction of lookups in a 16K source.
+    const int workFace = workCubeSize(from, *layout0);
+    const auto workLayout = makeLayout(
+        LayoutSpec::withSize(LayoutKind::Cube, workFace, Convention::GL, CubeArrangement::HStrip));
+    const Image work = resampleTo(src, from, *workLayout, ro);
+
+    if (minifying) {
+        // A cube of the work cube's size has the same texel centres face by face, and the
+        // area filter reads them back exactly: no second pass over the source.
+        const bool sameGrid = specs[0].kind == LayoutKind::Cube && specs[0].size() == workFace &&
+                              specs[0].convention == Convention::GL;
+        out[0] = sameGrid ? resampleTo(work, *workLayout, *layout0, ro)
+                          : resampleTo(src, from, *layout0, ro);
+        Image& img = out[0];
+        for (const BrightTexel& b : bright) {
+            const Vec2 p = layout0->position(b.d);
+            const int i = std::clamp(static_cast<int>(std::floor(p.x)), 0, img.width - 1);
+            const int j = std::clamp(static_cast<int>(std::floor(p.y)), 0, img.height - 1);
+            const double om = layout0->texelSolidAngle(i, j);
+            if (!(om > 0)) continue;
+            for (int c = 0; c < img.channels; ++c)
+                img.at(i, j)[c] = static_cast<float>(img.at(i, j)[c] + b.L[c] * b.omega / om);
+        }
+    }
+    const int nc = src.channels;
+    const std::vector<std::string> channelNames = src.channelNames;
+    src = Image();  // the full-resolution map is not read again
+
+    const Pyramid pyramid(work, *workLayout, o.threads);
+    const StripSampler sampler(pyramid, o.threads);
+    const int M = o.samples;
+    // Texel solid angle of the work cube at direction l: (2/N)^2 / (1 + a^2 + b^2)^(3/2) =
+    // (2/N)^2 |l_major|^3 for unit l (a, b the face coordinates).
+    const double faceTexel = std::pow(2.0 / workFace, 2);
     for (int k = 1; k < levels; ++k) {
         auto L = makeLayout(specs[k]);
         const double r = roughnessOfLevel(k, levels), alpha = r * r;
         const double W = lobeWeight(alpha);
-        Image img(specs[k].width, specs[k].height, nc, src.channelNames);
+        // A bright texel's weight Omega (n.l) D(h) / (4 W), D = alpha^2 / (pi q^2).
+        const double a2 = alpha * alpha, brightScale = a2 / (kPi * 4 * W);
+        // A lobe that spans few of the work cube's bilinear tents needs fewer samples: about
+        // 2.5 per tent of its 4 pi alpha^2 steradians (the solid angle 1 / pdf at its peak),
+        // at least 32, at most M. Only the narrowest lobes take fewer than M (level 1 of a
+        // 256-px chain: 32; measured 0.07% relative RMSE against the brute force, 0.03% at
+        // 128).
+        const int Mk = std::min(
+            M, std::max(32, static_cast<int>(std::ceil(2.5 * kPi * alpha * alpha / faceTexel))));
+        // The Mk samples in the frame of n = +Z (they do not depend on n): l, n.l and the
+        // solid angle each stands for, 1 / (Mk pdf) with pdf(l) = D(h) (n.h) / (4 (v.h)) =
+        // D / 4 for v = n; lod0, the level for that solid angle at a face's centre.
+        struct Sample {
+            Vec3 l;
+            double nl, lod0;
+        };
+        std::vector<Sample> table;
+        for (int s = 0; s < Mk; ++s) {
+            const Vec3 h = sampleGgx((s + 0.5) / Mk, radicalInverse(static_cast<uint32_t>(s)),
+                                     alpha, {0, 0, 1}, {1, 0, 0}, {0, 1, 0});
+            const Vec3 l = (2 * h.z) * h - Vec3{0, 0, 1};
+            if (l.z <= 0) continue;
+            const double pdf = std::max(ggxDistribution(h.z, alpha) / 4, 1e-12);
+            const double omega = std::min(4 * kPi, 1.0 / (Mk * pdf));
+            table.push_back({l, l.z, 0.5 * std::log2(omega / (4 * faceTexel))});
+        }
+        Image img(specs[k].width, specs[k].height, nc, channelNames);
+        const int maxLod = sampler.maxLevel();
         parallelFor(img.height, o.threads, [&](int j) {
             std::vector<double> acc(nc);
-            std::vector<float> value(nc);
+            std::vector<float> a(nc), b(nc);
             for (int i = 0; i < img.width; ++i) {
                 Vec3 n;
                 if (!L->direction({i + 0.5, j + 0.5}, &n)) continue;
-                Vec3 t, b;
-                basis(n, &t, &b);
+                Vec3 t, bt;
+                basis(n, &t, &bt);
                 std::fill(acc.begin(), acc.end(), 0.0);
                 double wsum = 0;
-                for (int s = 0; s < M; ++s) {
-                    const Vec3 h = sampleGgx(
-                        (s + 0.5) / M, radicalInverse(static_cast<uint32_t>(s)), alpha, n, t, b);
-                    const double nh = dot(n, h);
-                    const Vec3 l = (2 * nh) * h - n;
-                    const double nl = dot(n, l);
-                    if (nl <= 0) continue;
-                    // pdf(l) = D(h) (n.h) / (4 (v.h)) = D / 4 with v = n; the sample stands
-                    // for 1 / (M pdf) steradians: a square footprint of that area.
-                    const double pdf = std::max(ggxDistribution(nh, alpha) / 4, 1e-12);
-                    const double side = std::sqrt(std::min(4 * kPi, 1.0 / (M * pdf)));
-                    Vec3 lt, lb;  // l is unit: the reflection of unit n about unit h
-                    basis(l, &lt, &lb);
-                    env.sample(l, side * lt, side * lb, value.data());
-                    for (int c = 0; c < nc; ++c) acc[c] += nl * value[c];
-                    wsum += nl;
+                for (const Sample& sm : table) {
+                    const Vec3 l = sm.l.x * t + sm.l.y * bt + sm.l.z * n;
+                    // Filtered importance sampling (Krivanek and Colbert 2008): the pyramid
+                    // level whose bilinear tent, two texels wide, covers the sample's solid
+                    // angle, read trilinearly. (Their level, one texel per sample plus a
+                    // bias of +1 for smoothness, blurs: against the brute force here, 0.6%
+                    // relative RMSE at r = 1 unbiased and 1.2% with +0.5; this choice 0.16%.)
+                    const double m = std::max({std::abs(l.x), std::abs(l.y), std::abs(l.z)});
+                    const double lod =
+                        std::clamp(sm.lod0 - 1.5 * log2LargestComponent(m), 0.0, double(maxLod));
+                    sampler.read(l, lod, a.data(), b.data());
+                    for (int c = 0; c < nc; ++c) acc[c] += sm.nl * a[c];
+                    wsum += sm.nl;
                 }
                 for (int c = 0; c < nc; ++c) acc[c] = wsum > 0 ? acc[c] / wsum : 0.0;
                 // The bright texels: sum of L Omega (n.l) D(h) / 4, over the estimator's
                 // expected denominator W.
-                for (const BrightTexel& bt : bright) {
-                    const double nl = dot(n, bt.d);
+                // D(h) needs only (n.h)^2 = (1 + n.l) / 2 for h = normalize(n + l).
+                for (const BrightTexel& bb : bright) {
+                    const double nl = dot(n, bb.d);
                     if (nl <= 0) continue;
-                    const double w =
-                        bt.omega * nl * ggxDistribution(dot(n, normalize(n + bt.d)), alpha) / 4 / W;
-                    for (int c = 0; c < nc; ++c) acc[c] += w * bt.L[c];
+                    const double q = 0.5 * (1 + nl) * (a2 - 1) + 1;
+                    const double w = bb.omega * nl * brightScale / (q * q);
+                    for (int c = 0; c < nc; ++c) acc[c] += w * bb.L[c];
                 }
                 float* p = img.at(i, j);
                 for (int c = 0; c < nc; ++c) p[c] = static_cast<float>(acc[c]);

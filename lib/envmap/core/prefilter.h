@@ -10,13 +10,17 @@
 // plain area-filtered map (r = 0).
 //
 // Evaluation: the map's brightest texels (above 32 times its mean radiance, at most 2048,
-// the largest in flux: a sun) are summed exactly, each with its solid angle and the lobe's
-// weight D(h) (n.l) / 4, over the estimator's expected denominator W(alpha) = integral of
-// (n.l) D / 4; the rest by M Hammersley samples per texel, each read with a filtered lookup
-// (lookup.h) over the solid angle it stands for, 1 / (M pdf) (filtered importance sampling,
-// Krivanek and Colbert, GPU Gems 3, 2008). Sampling alone hits or misses a small HDR sun
-// with a few samples (fireflies: 78% off a brute-force sum at 64 samples, measured); the
-// split is within about 1% of it (tests/unit/core/test_prefilter.cpp).
+// the largest in flux: a sun) are taken out at the source's full resolution and summed
+// exactly, each with its solid angle and the lobe's weight D(h) (n.l) / 4, over the
+// estimator's expected denominator W(alpha) = integral of (n.l) D / 4; the rest is
+// area-filtered into a cube of at most 256 px faces (never coarser than level 0 or finer
+// than the source) and read by M Hammersley samples per texel, each a trilinear lookup in
+// that cube's pyramid at the level whose bilinear tent covers the 1 / (M pdf) steradians the
+// sample stands for (filtered importance sampling, Krivanek and Colbert, GPU Gems 3, 2008).
+// Sampling alone hits or misses a small HDR sun with a few samples (fireflies: 78% off a
+// brute-force sum at 64 samples, measured); the split is within about 1% of it
+// (tests/unit/core/test_prefilter.cpp). Level 0 is the rest area-filtered plus each bright
+// texel's flux in the level-0 texel that holds it (when the source is the finer).
 #pragma once
 
 #include <envmap/core/image.h>
@@ -39,8 +43,9 @@ struct PrefilterOptions {
 std::vector<LayoutSpec> prefilterLevels(const LayoutSpec& level0, int levels);
 
 // Level k of the chain in prefilterLevels(level0, levels)[k]. Deterministic for any
-// thread count.
-std::vector<Image> prefilterGGX(const Image& src, const Layout& from, const LayoutSpec& level0,
+// thread count. `src` is taken by value and consumed (its bright texels are zeroed in
+// place): move a map in that is not needed afterwards, and no copy of it is made.
+std::vector<Image> prefilterGGX(Image src, const Layout& from, const LayoutSpec& level0,
                                 const PrefilterOptions& options = {});
 
 // The split-sum environment BRDF (Karis 2013): texel (i, j) of a size x size image holds,

@@ -72,6 +72,7 @@ std::string toJson(const IrradianceReport& r, const std::string& input) {
     j["input"] = input;
     j["source_layout"] = r.sourceSpec.describe();
     j["source_convention"] = conventionName(r.sourceSpec.convention);
+    if (!r.computedFrom.empty()) j["computed_from"] = r.computedFrom;
     j["frame"] =
         "envmap's world frame: right-handed, +Y up; directions as the source's convention "
         "preset maps them (docs/conventions.md)";

@@ -29,6 +29,7 @@ struct IrradianceReport {
     std::vector<std::string> channels;
     ShCoefficients radiance, irradiance;
     std::vector<std::string> outputs;  // the map's files and the JSON, as written
+    std::string computedFrom;          // written into the JSON when set
 };
 
 // Throws Error; on failure nothing is written.

@@ -33,20 +33,40 @@ PrefilterReport prefilterFile(const PrefilterFileOptions& o) {
             for (const std::string& f : outputFiles(path, level0.kind)) paths.push_back(f);
         checkImageBudget(rep.levels[k].width, rep.levels[k].height, 4, o.maxBytes);
     }
+    if (o.shOrder < 1 || o.shOrder > kMaxShOrder)
+        throw Error(ErrorKind::Usage, "the SH order must be 1 to " + std::to_string(kMaxShOrder));
+    if (!o.shJson.empty()) paths.push_back(o.shJson);
     checkOutputPaths(paths, o.input, o.write.overwrite);
 
     auto t0 = std::chrono::steady_clock::now();
-    const PreparedSource src = prepareSource(o);
+    PreparedSource src = prepareSource(o);
     rep.source = src.detection;
     auto from = makeLayout(src.spec);
     rep.secondsRead = detail::secondsSince(t0);
 
     auto t1 = std::chrono::steady_clock::now();
-    std::vector<Image> chain = prefilterGGX(src.image, *from, level0, o.prefilter);
+    std::vector<Image> chain = prefilterGGX(std::move(src.image), *from, level0, o.prefilter);
     rep.secondsPrefilter = detail::secondsSince(t1);
 
-    // Each file is written atomically; if a level fails, the levels this call wrote before
-    // it are removed, so a failure never leaves part of a chain.
+    // Spherical harmonics of level 0 (the area-filtered map at the chain's finest size):
+    // exact texel solid angles as irradiance.h's, at a fraction of the full-resolution cost.
+    std::string shText;
+    if (!o.shJson.empty()) {
+        auto t = std::chrono::steady_clock::now();
+        IrradianceReport ir;
+        ir.source = src.detection;
+        ir.sourceSpec = src.spec;
+        ir.channels = chain[0].channelNames;
+        ir.radiance =
+            projectSH(chain[0], *makeLayout(rep.levels[0]), o.shOrder, o.prefilter.threads);
+        ir.irradiance = irradianceSH(ir.radiance);
+        ir.computedFrom = "prefilter level 0: " + rep.levels[0].describe();
+        rep.radianceSH = ir.radiance;
+        rep.irradianceSH = ir.irradiance;
+        shText = toJson(ir, o.input) + "\n";
+        rep.secondsSH = detail::secondsSince(t);
+    }
+
     auto t2 = std::chrono::steady_clock::now();
     std::string roughnessList;
     for (int k = 0; k < n; ++k) {
@@ -64,19 +84,22 @@ PrefilterReport prefilterFile(const PrefilterFileOptions& o) {
         img.metadata["envmap:roughnessMapping"] = "linear: level / (levels - 1); alpha = r^2";
         img.metadata["Software"] = "envmap prefilter";
     }
-    if (texture) {
-        // One file: the per-level attributes become the chain's (KTX2 key/value data).
-        chain[0].metadata.erase("envmap:level");
-        chain[0].metadata.erase("envmap:roughness");
-        chain[0].metadata["envmap:roughnessPerLevel"] = roughnessList;
-        rep.texelFormat = writeTextureOutput(chain, o, level0.kind);
-        rep.secondsWrite = detail::secondsSince(t2);
-        rep.outputs = paths;
-        return rep;
-    }
+    // Each file is written atomically; if one fails, the files this call wrote before it
+    // are removed, so a failure never leaves part of a chain.
     std::vector<std::string> written;
     try {
-        for (int k = 0; k < n; ++k) {
+        if (!o.shJson.empty()) {
+            writeTextFile(o.shJson, shText, o.write);
+            written.push_back(o.shJson);
+        }
+        if (texture) {
+            // One file: the per-level attributes become the chain's (KTX2 key/value data).
+            chain[0].metadata.erase("envmap:level");
+            chain[0].metadata.erase("envmap:roughness");
+            chain[0].metadata["envmap:roughnessPerLevel"] = roughnessList;
+            rep.texelFormat = writeTextureOutput(chain, o, level0.kind);
+        }
+        for (int k = 0; k < n && !texture; ++k) {
             Image& img = chain[k];
             FileOptions fo = o;
             fo.output = expandPattern(o.output, "level", std::to_string(k));

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <envmap/core/prefilter.h>
+#include <envmap/tasks/irradiance.h>
 #include <envmap/tasks/pipeline.h>
 
 #include <string>
@@ -17,6 +18,10 @@ struct PrefilterFileOptions : FileOptions {
     LayoutSpec layout = LayoutSpec::withSize(LayoutKind::Cube, 256);
     int size = 256;
     PrefilterOptions prefilter;
+    // Where to write the spherical-harmonic coefficients of level 0 and the irradiance
+    // they give (irradiance.h's JSON) ("" = nowhere), and their order.
+    std::string shJson;
+    int shOrder = 3;
 };
 
 struct PrefilterReport {
@@ -25,7 +30,8 @@ struct PrefilterReport {
     std::vector<double> roughness;
     std::vector<std::string> outputs;
     TexelFormat texelFormat = TexelFormat::Auto;  // of a .ktx2 / .dds output
-    double secondsRead = 0, secondsPrefilter = 0, secondsWrite = 0;
+    ShCoefficients radianceSH, irradianceSH;      // with shJson
+    double secondsRead = 0, secondsPrefilter = 0, secondsSH = 0, secondsWrite = 0;
 };
 
 // Throws Error; on failure nothing is written.

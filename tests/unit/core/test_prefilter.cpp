@@ -2,11 +2,13 @@
 // with a sun (no fireflies: the brute force has none), and the split-sum BRDF table
 // against a direct quadrature of the BRDF over the hemisphere.
 #include <envmap/analysis/environment.h>
+#include <envmap/core/flux.h>
 #include <envmap/core/prefilter.h>
 #include <envmap/core/resample.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 using namespace envmap;
 
@@ -60,9 +62,28 @@ TEST(Prefilter, LevelsMatchTheBruteForceGgxAverage) {
     const std::vector<Image> chain = prefilterGGX(src, *from, level0, o);
     const auto specs = prefilterLevels(level0, 4);
     ASSERT_EQ(chain.size(), 4u);
-    // Level 0 is the plain area-filtered map.
-    const Image plain = resample(src, *from, *makeLayout(specs[0])).image;
-    EXPECT_EQ(chain[0].pixels, plain.pixels);
+    // Level 0 is the area-filtered map, the sun's texels put whole into the level-0 texels
+    // that hold them: closer to the exact texel averages of the sky (rasterized with 8 x 8
+    // points per texel) than the plain area filter, which spreads the sun over its kernel.
+    {
+        auto L0 = makeLayout(specs[0]);
+        const Image plain = resample(src, *from, *L0).image;
+        const Image exact = rasterize(skyWithSun(2.0, 400), *L0, 8);
+        const auto relRmse = [&](const Image& a) {
+            double se = 0, sr = 0;
+            for (size_t t = 0; t < a.pixels.size(); ++t)
+                se += std::pow(a.pixels[t] - exact.pixels[t], 2),
+                    sr += std::pow(exact.pixels[t], 2);
+            return std::sqrt(se / sr);
+        };
+        const double e0 = relRmse(chain[0]), ePlain = relRmse(plain);
+        const double f0 = computeFlux(chain[0], *L0)[0], fs = computeFlux(src, *from)[0];
+        std::printf("level 0: relative RMSE %.3g (plain area filter %.3g), flux ratio %.6f\n", e0,
+                    ePlain, f0 / fs);
+        EXPECT_LT(e0, ePlain);
+        EXPECT_LT(e0, 5e-5);              // measured 1.6e-5 (plain: 1.9e-5)
+        EXPECT_NEAR(f0 / fs, 1.0, 1e-5);  // measured 4e-6
+    }
     for (int k = 1; k < 4; ++k) {
         auto L = makeLayout(specs[k]);
         const double alpha = std::pow(roughnessOfLevel(k, 4), 2);
@@ -79,11 +100,53 @@ TEST(Prefilter, LevelsMatchTheBruteForceGgxAverage) {
                 }
             }
         const double rel = std::sqrt(se / sr);
-        // Measured with the default 128 samples: relative RMSE 0.09%, 0.11%, 0.21% and worst
-        // texel 0.54%, 0.60%, 1.05% for r = 1/3, 2/3, 1 (256 samples: 0.09-0.11% and
-        // 0.3-0.5%); the sun's texels are summed exactly.
+        std::printf("level %d (r %.3f): relative RMSE %.4f, worst %.4f\n", k,
+                    roughnessOfLevel(k, 4), rel, worst);
+        // Measured with the default 128 samples (32 at r = 1/3, whose lobe spans few texels
+        // of the 64-px cube it reads): relative RMSE 0.22%, 0.09%, 0.16% and worst texel
+        // 0.84%, 0.47%, 0.88% for r = 1/3, 2/3, 1; the sun's texels are summed exactly.
         EXPECT_LT(rel, 0.003) << "level " << k;
         EXPECT_LT(worst, 0.013) << "level " << k;
+    }
+}
+
+TEST(Prefilter, AFineSourceReadThroughTheWorkCubeMatchesTheBruteForce) {
+    // A source finer than the 256-px cube levels >= 1 are read from (prefilter.cpp's
+    // workCubeSize), a 0.5-degree HDR sun, and the narrowest lobe of a 9-level chain
+    // (alpha = 1/64 at level 1): what the work cube's resolution costs, on every 11th texel (all of
+    // the smallest levels).
+    auto from = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 384));
+    const Image src = rasterize(skyWithSun(0.5, 20000), *from, 2);
+    const LayoutSpec level0 = LayoutSpec::withSize(LayoutKind::Cube, 32);
+    PrefilterOptions o;
+    o.levels = 9;
+    const std::vector<Image> chain = prefilterGGX(src, *from, level0, o);
+    const auto specs = prefilterLevels(level0, 9);
+    for (int k : {1, 2, 4, 8}) {
+        auto L = makeLayout(specs[k]);
+        const double alpha = std::pow(roughnessOfLevel(k, 9), 2);
+        double se = 0, sr = 0, worst = 0;
+        int t = 0;
+        for (int j = 0; j < chain[k].height; ++j)
+            for (int i = 0; i < chain[k].width; ++i) {
+                Vec3 n;
+                if ((chain[k].width > 8 && t++ % 11) || !L->direction({i + 0.5, j + 0.5}, &n))
+                    continue;
+                const auto ref = bruteForce(src, *from, n, alpha);
+                for (int c = 0; c < 3; ++c) {
+                    const double e = chain[k].at(i, j)[c] - ref[c];
+                    se += e * e, sr += ref[c] * ref[c];
+                    worst = std::max(worst, std::abs(e) / ref[c]);
+                }
+            }
+        const double rel = std::sqrt(se / sr);
+        std::printf("level %d (alpha %.4f): relative RMSE %.4f, worst %.4f\n", k, alpha, rel,
+                    worst);
+        // Measured: relative RMSE 0.08%, 0.01%, 0.03%, 0.13% and worst texel 0.57%, 0.30%,
+        // 0.28%, 1.0% (with the full-resolution source read directly, before the work cube:
+        // 0.03%, 0.01%, 0.08%, 0.09% on every 5th texel).
+        EXPECT_LT(rel, 0.002) << "level " << k;
+        EXPECT_LT(worst, 0.012) << "level " << k;
     }
 }
 
@@ -91,7 +154,7 @@ TEST(Prefilter, ASmallHdrSunMakesNoFireflies) {
     // A 0.3-degree sun of radiance 100000: a sampler that reads single texels hits it with
     // a few samples in some texels and misses it in their neighbours (filtered importance
     // sampling alone, tried first: 78% off at 64 samples, 35% with footprints twice as
-    // wide). Its texels are summed exactly instead: measured 1.1% off at worst.
+    // wide). Its texels are summed exactly instead: measured 0.74% off at worst.
     auto from = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 64));
     const Image src = rasterize(skyWithSun(0.3, 100000), *from, 2);
     PrefilterOptions o;
@@ -109,6 +172,7 @@ TEST(Prefilter, ASmallHdrSunMakesNoFireflies) {
             const auto ref = bruteForce(src, *from, n, 0.25);
             worst = std::max(worst, std::abs(chain[1].at(i, j)[0] - ref[0]) / ref[0]);
         }
+    std::printf("sun level 1: worst %.4f\n", worst);
     EXPECT_LT(worst, 0.02);
 }
 
