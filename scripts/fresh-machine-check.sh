@@ -132,6 +132,15 @@ for i in "${!commands[@]}"; do
         [[ -f "$f" ]] && grep -q "debian" "$f" && cp "$f" "$dir$f"
     done
     cp /etc/resolv.conf "$dir/etc/resolv.conf" 2>/dev/null || true
+    # The machine's network trust, as its resolver: where egress goes through a TLS proxy,
+    # every machine of the kind trusts its CA (the system bundle; Node.js reads it through
+    # NODE_EXTRA_CA_CERTS). Not a package: a fresh Debian without such a proxy needs none.
+    # Its local CAs too, which update-ca-certificates adds back when a package rebuilds it.
+    if [[ -f /etc/ssl/certs/ca-certificates.crt ]]; then
+        mkdir -p "$dir/etc/ssl/certs" "$dir/usr/local/share/ca-certificates"
+        cp /etc/ssl/certs/ca-certificates.crt "$dir/etc/ssl/certs/"
+        cp -r /usr/local/share/ca-certificates/. "$dir/usr/local/share/ca-certificates/" 2>/dev/null || true
+    fi
     git clone -q "$root" "$dir/root/envmap"
     mount -t proc proc "$dir/proc"
     # /sys with its cgroup mounts, as every booted machine has them (slurmd will not start

@@ -161,9 +161,9 @@ class StripSampler {
         for (Vec3 d : {Vec3{0.3, -0.2, 0.9}, Vec3{-0.8, 0.5, 0.1}, Vec3{0.1, 0.9, -0.3},
                        Vec3{0.2, -0.7, -0.4}, Vec3{0.6, 0.1, 0.2}, Vec3{-0.1, 0.3, -0.8}}) {
             const Vec2 a = position(normalize(d)), b = p.layout(0).position(normalize(d));
-            const Vec3 back = direction(static_cast<int>(a.x / n0_),
-                                        2 * (a.x - n0_ * std::floor(a.x / n0_)) / n0_ - 1,
-                                        2 * a.y / n0_ - 1);
+            const Vec3 back =
+                direction(static_cast<int>(a.x / n0_),
+                          2 * (a.x - n0_ * std::floor(a.x / n0_)) / n0_ - 1, 2 * a.y / n0_ - 1);
             if (std::abs(a.x - b.x) > 1e-9 * n0_ || std::abs(a.y - b.y) > 1e-9 * n0_ ||
                 length(normalize(back) - normalize(d)) > 1e-12)
                 throw Error(ErrorKind::Usage, "prefilter: the work cube is not the gl hstrip");
@@ -184,8 +184,10 @@ class StripSampler {
                     } else if (inI || inJ) {
                         // The texel touching this edge on the neighbouring face: the one
                         // holding the direction just across the edge at this texel's centre.
-                        const double sc = inI ? 2 * (i + 0.5) / n - 1 : (i < 0 ? -1.0 : 1.0) * (1 + 1e-9);
-                        const double tc = inJ ? 2 * (j + 0.5) / n - 1 : (j < 0 ? -1.0 : 1.0) * (1 + 1e-9);
+                        const double sc =
+                            inI ? 2 * (i + 0.5) / n - 1 : (i < 0 ? -1.0 : 1.0) * (1 + 1e-9);
+                        const double tc =
+                            inJ ? 2 * (j + 0.5) / n - 1 : (j < 0 ? -1.0 : 1.0) * (1 + 1e-9);
                         const Vec2 q = position(normalize(direction(face, sc, tc)));
                         const double scale = double(n) / n0_;
                         const int qi = std::clamp(static_cast<int>(q.x * scale), 0, 6 * n - 1);
@@ -201,7 +203,8 @@ class StripSampler {
                 for (int cj : {-1, n})
                     for (int ci : {-1, n}) {
                         const auto at = [&](int i, int j) {
-                            return &pad[((static_cast<size_t>(face) * m + j + 1) * m + i + 1) * nc_];
+                            return &pad[((static_cast<size_t>(face) * m + j + 1) * m + i + 1) *
+                                        nc_];
                         };
                         const int ii = ci < 0 ? 0 : n - 1, jj = cj < 0 ? 0 : n - 1;
                         float* out = at(ci, cj);
@@ -228,7 +231,7 @@ class StripSampler {
 
   private:
     struct Level {
-        int n;  // face side
+        int n;                      // face side
         std::vector<float> texels;  // six (n + 2)^2 faces, each with its border
     };
 
@@ -255,12 +258,24 @@ class StripSampler {
     static Vec3 direction(int face, double sc, double tc) {
         Vec3 l;
         switch (face) {
-            case 0: l = {1, -tc, -sc}; break;
-            case 1: l = {-1, -tc, sc}; break;
-            case 2: l = {sc, 1, tc}; break;
-            case 3: l = {sc, -1, -tc}; break;
-            case 4: l = {sc, -tc, 1}; break;
-            default: l = {-sc, -tc, -1}; break;
+            case 0:
+                l = {1, -tc, -sc};
+                break;
+            case 1:
+                l = {-1, -tc, sc};
+                break;
+            case 2:
+                l = {sc, 1, tc};
+                break;
+            case 3:
+                l = {sc, -1, -tc};
+                break;
+            case 4:
+                l = {sc, -tc, 1};
+                break;
+            default:
+                l = {-sc, -tc, -1};
+                break;
         }
         return {-l.x, l.y, l.z};
     }
