@@ -178,8 +178,10 @@ TexelFormat writeTextureOutput(std::vector<Image>& levels, const FileOptions& o,
     } else {
         for (Image& img : levels) t.levels.push_back({img});
     }
+    // The strip is how envmap holds a cube in memory, not what the file holds: its faces.
     for (const auto& [k, v] : levels[0].metadata)
-        if (k.rfind("envmap:", 0) == 0) t.metadata[k] = v;
+        if (k.rfind("envmap:", 0) == 0 && !(kind == LayoutKind::Cube && k == "envmap:arrangement"))
+            t.metadata[k] = v;
     const TexelFormat f = resolveTexelFormat(o.texelFormat, t);
     writeTexture(o.output, t, f, wo);
     return f;
