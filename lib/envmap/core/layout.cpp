@@ -330,6 +330,10 @@ int Layout::maxPyramidLevels() const {
     return k;
 }
 
+double centreTexelAngle(const Layout& L) {
+    return std::sqrt(L.areaElement(L.position({0, 0, 1})));
+}
+
 std::unique_ptr<Layout> makeLayout(const LayoutSpec& spec) {
     switch (spec.kind) {
         case LayoutKind::LatLong:

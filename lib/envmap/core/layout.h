@@ -271,4 +271,8 @@ class Layout {
 // a 4:3 cross whose width is not a multiple of 4).
 std::unique_ptr<Layout> makeLayout(const LayoutSpec& spec);
 
+// Angular size (radians) of a layout's texel at its centre direction (+Z in its frame):
+// the square root of the area element there.
+double centreTexelAngle(const Layout& L);
+
 }  // namespace envmap

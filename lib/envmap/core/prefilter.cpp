@@ -1,5 +1,4 @@
 #include <envmap/core/error.h>
-#include <envmap/core/lookup.h>
 #include <envmap/core/parallel.h>
 #include <envmap/core/prefilter.h>
 #include <envmap/core/pyramid.h>
@@ -128,11 +127,6 @@ void splitBright(Image& src, const Layout& L, std::vector<BrightTexel>* bright, 
 Image resampleTo(const Image& src, const Layout& from, const Layout& to,
                  const ResampleOptions& ro) {
     return resample(src, from, to, ro).image;
-}
-
-// Angular size of a layout's texel at its centre direction (+Z in its frame).
-double centreTexelAngle(const Layout& L) {
-    return std::sqrt(L.areaElement(L.position({0, 0, 1})));
 }
 
 // The face size of the cube levels >= 1 read: level 0's resolution at least, the source's

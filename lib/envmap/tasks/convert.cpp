@@ -8,16 +8,6 @@
 
 namespace envmap {
 
-namespace {
-
-// Angular size of a texel at the layout's centre direction (+Z in its frame).
-double centreTexelAngle(const Layout& L) {
-    const Vec2 p = L.position({0, 0, 1});
-    return std::sqrt(L.areaElement(p));
-}
-
-}  // namespace
-
 int matchingSize(const Layout& from, LayoutKind to) {
     const int ref = 1024;
     auto probe = makeLayout(LayoutSpec::withSize(to, ref));
