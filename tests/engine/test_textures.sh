@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # KTX2 and DDS files from to-cube, to-latlong, prefilter and irradiance, in every texel
 # format, read back by readers envmap did not write (check_textures.mjs: ktx-parse,
-# Babylon.js' DDS reader) and compared with float references envmap writes as PFM.
+# Babylon.js' DDS reader) and compared with float references envmap writes as PFM; and
+# by envmap itself, as inputs.
 #   test_textures.sh ENVMAP JS_DIR
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -45,5 +46,18 @@ if "$envmap" to-cube "$src" bad.ktx2 --convention hdrshop -q 2> err.txt; then
 fi
 grep -q "bad.ktx2: a texture file's cube faces are OpenGL's" err.txt || { cat err.txt; exit 1; }
 [[ ! -e bad.ktx2 ]] || { echo "FAIL: bad.ktx2 left behind"; exit 1; }
+
+# envmap reads its textures back: level 0 as a cube, converted like any map. From the
+# float textures, the same lat-long as from the float reference; from the others, within
+# their rounding (measured relative RMSE: rgba16f 1.6e-4, e5b9g9r9 7.9e-4).
+"$envmap" to-latlong cube_ref.pfm back_ref.exr --from cube --from-arrangement hstrip --size 32 \
+    --format float "${q[@]}"
+for t in cube_rgba32f.ktx2:1e-6 cube_rgba32f.dds:1e-6 cube_e5b9g9r9.dds:1.5e-3 cube_rgba16f.ktx2:4e-4; do
+    "$envmap" to-latlong "${t%%:*}" back.exr --size 32 --format float "${q[@]}"
+    "$envmap" compare back_ref.exr back.exr --fail-above "${t##*:}" >/dev/null ||
+        { echo "FAIL: ${t%%:*} read back differs (bound ${t##*:})"; "$envmap" compare back_ref.exr back.exr; exit 1; }
+done
+"$envmap" info cube_rgba16f.ktx2 | grep -q "cube (hstrip, 32 px faces).*envmap:layout metadata" ||
+    { echo "FAIL: info on a KTX2 cube"; "$envmap" info cube_rgba16f.ktx2; exit 1; }
 
 node "$js/check_textures.mjs" cases.json

@@ -1,6 +1,6 @@
 #include <OpenColorIO/OpenColorIO.h>
-#include <envmap/io/colour.h>
 #include <envmap/core/error.h>
+#include <envmap/io/colour.h>
 
 #include <cmath>
 #include <cstdlib>

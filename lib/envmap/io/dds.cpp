@@ -1,7 +1,9 @@
 #include <envmap/core/error.h>
 #include <envmap/io/dds.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstring>
 
 namespace envmap {
 
@@ -83,6 +85,79 @@ std::string encodeDds(const GpuTexture& t, TexelFormat f) {
             packImage(f, img, reinterpret_cast<unsigned char*>(&s[at]));
         }
     return s;
+}
+
+GpuTexture decodeDds(const std::string& b, const std::string& path, TexelFormat* format,
+                     int maxLevels) {
+    const auto bad = [&](const std::string& what) {
+        return Error(ErrorKind::Input, path + ": not a DDS texture envmap reads: " + what);
+    };
+    const auto at32 = [&](size_t at) {
+        uint32_t v;
+        std::memcpy(&v, b.data() + at, 4);
+        return v;
+    };
+    if (b.size() < 128 || b.compare(0, 4, "DDS ") != 0 || at32(4) != 124)
+        throw bad("no DDS header");
+    const uint32_t h = at32(12), w = at32(16);
+    const uint32_t levels = (at32(8) & kDdsdMipMapCount) ? std::max(1u, at32(28)) : 1;
+    const uint32_t fourCC = at32(84), caps2 = at32(112);
+    size_t data = 128;
+    TexelFormat f;
+    bool cube = (caps2 & 0x200) != 0;
+    if (cube && (caps2 & kCaps2CubeMapAllFaces) != kCaps2CubeMapAllFaces)
+        throw bad("a cube map without all six faces");
+    if (std::memcmp(&fourCC, "DX10", 4) == 0) {
+        if (b.size() < 148) throw bad("truncated DX10 header");
+        switch (at32(128)) {
+            case kDxgiR16G16B16A16Float:
+                f = TexelFormat::RGBA16F;
+                break;
+            case kDxgiR32G32B32A32Float:
+                f = TexelFormat::RGBA32F;
+                break;
+            case kDxgiR11G11B10Float:
+                f = TexelFormat::B10G11R11;
+                break;
+            case kDxgiR9G9B9E5SharedExp:
+                f = TexelFormat::E5B9G9R9;
+                break;
+            default:
+                throw bad("DXGI format " + std::to_string(at32(128)) +
+                          " (envmap reads rgba16f, rgba32f, b10g11r11, e5b9g9r9)");
+        }
+        if (at32(132) != kDimensionTexture2D || at32(140) != 1)
+            throw bad("not a single 2D texture or cube");
+        cube = cube || (at32(136) & kMiscTextureCube) != 0;
+        data = 148;
+    } else if (fourCC == 113) {
+        f = TexelFormat::RGBA16F;
+    } else if (fourCC == 116) {
+        f = TexelFormat::RGBA32F;
+    } else {
+        throw bad("pixel format " + std::to_string(fourCC) + " (envmap reads DX10 and float DDS)");
+    }
+    if (w == 0 || h == 0 || w > (1u << 16) || h > (1u << 16) || levels > 32)
+        throw bad("size " + std::to_string(w) + "x" + std::to_string(h));
+    const int faces = cube ? 6 : 1, tb = texelBytes(f);
+    const uint32_t want = maxLevels > 0 ? std::min<uint32_t>(levels, maxLevels) : levels;
+    GpuTexture t;
+    t.levels.resize(want);
+    for (int face = 0; face < faces; ++face)
+        for (uint32_t k = 0; k < levels; ++k) {
+            const uint32_t lw = std::max(1u, w >> k), lh = std::max(1u, h >> k);
+            const size_t bytes = size_t{lw} * lh * tb;
+            if (bytes > b.size() - std::min(data, b.size()))
+                throw bad("face " + std::to_string(face) + " level " + std::to_string(k) +
+                          " lies outside the file");
+            if (k < want)
+                t.levels[k].push_back(
+                    unpackImage(f, reinterpret_cast<const unsigned char*>(b.data() + data),
+                                static_cast<int>(lw), static_cast<int>(lh)));
+            data += bytes;
+        }
+    if (format) *format = f;
+    return t;
 }
 
 }  // namespace envmap

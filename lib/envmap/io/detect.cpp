@@ -1,5 +1,5 @@
-#include <envmap/io/detect.h>
 #include <envmap/core/error.h>
+#include <envmap/io/detect.h>
 
 #include <cmath>
 #include <vector>

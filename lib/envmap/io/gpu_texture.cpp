@@ -9,6 +9,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 
 namespace envmap {
 
@@ -280,6 +282,64 @@ void writeTexture(const std::string& path, const GpuTexture& t, TexelFormat f,
     if (options.notice && negative)
         options.notice(path + ": " + std::to_string(negative) + " negative values stored as 0 (" +
                        texelFormatName(f) + " is unsigned)");
+}
+
+Image unpackImage(TexelFormat f, const unsigned char* in, int w, int h) {
+    Image img = Image::uninitialized(w, h, 4, defaultChannelNames(4));
+    const int tb = texelBytes(f);
+    const size_t n = static_cast<size_t>(w) * h;
+    for (size_t t = 0; t < n; ++t) unpackTexel(f, in + t * tb, img.pixels.data() + 4 * t);
+    return img;
+}
+
+GpuTexture readTexture(const std::string& path, TexelFormat* format, int maxLevels,
+                       size_t maxBytes) {
+    const auto container = textureContainerOf(path);
+    if (!container) throw Error(ErrorKind::Input, path + ": not a .ktx2 or .dds file");
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (ec) throw Error(ErrorKind::Input, path + ": cannot read: " + ec.message());
+    if (maxBytes && size > maxBytes)
+        throw Error(ErrorKind::Input,
+                    path + ": " + std::to_string(size >> 20) + " MiB, over the memory budget of " +
+                        std::to_string(maxBytes >> 20) + " MiB",
+                    Remedy::MemoryBudget);
+    std::ifstream file(path, std::ios::binary);
+    std::string bytes(size, '\0');
+    if (!file || !file.read(bytes.data(), static_cast<std::streamsize>(size)))
+        throw Error(ErrorKind::Input, path + ": cannot read: " + std::strerror(errno));
+    return *container == TextureContainer::Ktx2 ? decodeKtx2(bytes, path, format, maxLevels)
+                                                : decodeDds(bytes, path, format, maxLevels);
+}
+
+Image textureLevel0AsImage(const GpuTexture& t) {
+    const std::vector<Image>& faces = t.levels.at(0);
+    const int nc = faces.at(0).channels;
+    Image img;
+    if (faces.size() == 6) {
+        const int n = faces[0].width;
+        img = Image::uninitialized(6 * n, n, nc, faces[0].channelNames);
+        for (int f = 0; f < 6; ++f)
+            for (int j = 0; j < n; ++j)
+                std::memcpy(img.at(f * n, j), faces[f].at(0, j), sizeof(float) * nc * n);
+        img.metadata["envmap:layout"] = "cube";
+        img.metadata["envmap:arrangement"] = "hstrip";
+        img.metadata["envmap:convention"] = "gl";
+        img.metadata["envmap:conventionVersion"] = "2";
+    } else {
+        img = faces[0];
+        for (const auto& [k, v] : t.metadata) img.metadata[k] = v;
+    }
+    if (nc != 4) return img;
+    bool opaque = true;
+    for (size_t i = 3; i < img.pixels.size() && opaque; i += 4) opaque = img.pixels[i] == 1.0f;
+    if (!opaque) return img;
+    Image rgb = Image::uninitialized(img.width, img.height, 3, defaultChannelNames(3));
+    const size_t n = static_cast<size_t>(img.width) * img.height;
+    for (size_t p = 0; p < n; ++p)
+        for (int c = 0; c < 3; ++c) rgb.pixels[3 * p + c] = img.pixels[4 * p + c];
+    rgb.metadata = img.metadata;
+    return rgb;
 }
 
 }  // namespace envmap

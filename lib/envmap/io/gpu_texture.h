@@ -69,5 +69,17 @@ void writeTexture(const std::string& path, const GpuTexture& t, TexelFormat f,
 
 // The texels of one image, packed row by row, to `out` (texelBytes(f) each).
 void packImage(TexelFormat f, const Image& img, unsigned char* out);
+// The inverse: a w x h image of 4 channels (RGBA; A = 1 for the packed formats).
+Image unpackImage(TexelFormat f, const unsigned char* in, int w, int h);
+
+// Reads a .ktx2 / .dds file's first `maxLevels` levels (0: all), refusing a file larger
+// than `maxBytes` (0: no limit) before reading it. Throws Error(Input).
+GpuTexture readTexture(const std::string& path, TexelFormat* format, int maxLevels = 0,
+                       size_t maxBytes = 0);
+
+// A texture's level 0 as envmap holds a map: a cube as the gl preset's hstrip (6N x N),
+// tagged cube / hstrip / gl; a 2D texture as it is, with the file's "envmap:" metadata.
+// RGB when every alpha is 1 (the packed formats have none).
+Image textureLevel0AsImage(const GpuTexture& t);
 
 }  // namespace envmap

@@ -1,10 +1,11 @@
 #include <OpenEXR/openexr.h>
 #include <OpenImageIO/imageio.h>
 #include <envmap/core/error.h>
-#include <envmap/io/image_io.h>
-#include <envmap/io/temporary_files.h>
 #include <envmap/core/name_table.h>
 #include <envmap/core/parallel.h>
+#include <envmap/io/gpu_texture.h>
+#include <envmap/io/image_io.h>
+#include <envmap/io/temporary_files.h>
 #include <png.h>
 #include <unistd.h>
 
@@ -409,7 +410,35 @@ void commit(Temp& tmp, const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// .ktx2 / .dds inputs (gpu_texture.h): level 0 as envmap holds a map.
+Image readTextureImage(const std::string& path, const ReadOptions& opt, FileInfo* info) {
+    TexelFormat f = TexelFormat::Auto;
+    const size_t budget = opt.maxBytes ? opt.maxBytes : defaultMemoryBudget();
+    const GpuTexture t = readTexture(path, &f, 1, budget);
+    Image img = textureLevel0AsImage(t);
+    if (opt.checkSize) opt.checkSize(img.width, img.height);
+    if (info) {
+        info->format = textureContainerOf(path) == TextureContainer::Ktx2 ? "ktx2" : "dds";
+        info->type = f == TexelFormat::RGBA16F ? PixelType::Half : PixelType::Float;
+        info->width = img.width;
+        info->height = img.height;
+        info->channels = img.channels;
+        info->tiled = false;
+        info->mipLevels = 1;
+    }
+    return img;
+}
+
+}  // namespace
+
 FileInfo readFileInfo(const std::string& path) {
+    if (textureContainerOf(path)) {
+        FileInfo fi;
+        readTextureImage(path, {}, &fi);
+        return fi;
+    }
     auto in = openInput(path);
     FileInfo fi = infoFromSpec(*in, in->spec());
     int levels = 1;
@@ -419,11 +448,17 @@ FileInfo readFileInfo(const std::string& path) {
 }
 
 std::string readAttribute(const std::string& path, const std::string& name) {
+    if (textureContainerOf(path)) {
+        const Image img = readTextureImage(path, {}, nullptr);
+        const auto it = img.metadata.find(name);
+        return it == img.metadata.end() ? "" : it->second;
+    }
     auto in = openInput(path);
     return in->spec().get_string_attribute(name);
 }
 
 Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info) {
+    if (textureContainerOf(path)) return readTextureImage(path, opt, info);
     auto in = openInput(path);
     const OIIO::ImageSpec spec = in->spec();
     const size_t budget = opt.maxBytes ? opt.maxBytes : defaultMemoryBudget();
@@ -522,7 +557,8 @@ std::vector<std::string> patternFiles(const std::string& p) {
         for (int f = 0; f < 6; ++f) v.push_back(expandPattern(p, "face", faceFileName(f)));
         return v;
     }
-    if (isHalfPattern(p)) return {expandPattern(p, "half", "front"), expandPattern(p, "half", "back")};
+    if (isHalfPattern(p))
+        return {expandPattern(p, "half", "front"), expandPattern(p, "half", "back")};
     return {p};
 }
 

@@ -173,4 +173,94 @@ std::string encodeKtx2(const GpuTexture& t, TexelFormat f) {
     return std::move(b.str());
 }
 
+namespace {
+
+uint32_t load32(const std::string& b, size_t at) {
+    uint32_t v;
+    std::memcpy(&v, b.data() + at, 4);
+    return v;
+}
+
+uint64_t load64(const std::string& b, size_t at) {
+    uint64_t v;
+    std::memcpy(&v, b.data() + at, 8);
+    return v;
+}
+
+}  // namespace
+
+GpuTexture decodeKtx2(const std::string& b, const std::string& path, TexelFormat* format,
+                      int maxLevels) {
+    const auto bad = [&](const std::string& what) {
+        return Error(ErrorKind::Input, path + ": not a KTX2 texture envmap reads: " + what);
+    };
+    static const unsigned char kId[12] = {0xAB, 'K',  'T',  'X',  ' ',  '2',
+                                          '0',  0xBB, '\r', '\n', 0x1A, '\n'};
+    if (b.size() < 80 || std::memcmp(b.data(), kId, 12) != 0) throw bad("no KTX2 identifier");
+    TexelFormat f;
+    switch (load32(b, 12)) {
+        case kVkR16G16B16A16Sfloat:
+            f = TexelFormat::RGBA16F;
+            break;
+        case kVkR32G32B32A32Sfloat:
+            f = TexelFormat::RGBA32F;
+            break;
+        case kVkB10G11R11Ufloat:
+            f = TexelFormat::B10G11R11;
+            break;
+        case kVkE5B9G9R9Ufloat:
+            f = TexelFormat::E5B9G9R9;
+            break;
+        default:
+            throw bad("vkFormat " + std::to_string(load32(b, 12)) +
+                      " (envmap reads rgba16f, rgba32f, b10g11r11, e5b9g9r9)");
+    }
+    const uint32_t w = load32(b, 20), h = load32(b, 24), depth = load32(b, 28),
+                   layers = load32(b, 32), faces = load32(b, 36), levels = load32(b, 40),
+                   scheme = load32(b, 44);
+    if (depth != 0 || layers > 1) throw bad("a volume or an array texture");
+    if (faces != 1 && faces != 6) throw bad(std::to_string(faces) + " faces");
+    if (scheme != 0) throw bad("supercompressed (scheme " + std::to_string(scheme) + ")");
+    if (w == 0 || h == 0 || w > (1u << 16) || h > (1u << 16))
+        throw bad("size " + std::to_string(w) + "x" + std::to_string(h));
+    const uint32_t n = std::max(1u, levels);
+    if (n > 32 || b.size() < 80 + 24 * size_t{n}) throw bad("truncated level index");
+    const int tb = texelBytes(f);
+    GpuTexture t;
+    const uint32_t want = maxLevels > 0 ? std::min<uint32_t>(n, maxLevels) : n;
+    for (uint32_t k = 0; k < want; ++k) {
+        const uint64_t off = load64(b, 80 + 24 * k), len = load64(b, 88 + 24 * k);
+        const uint32_t lw = std::max(1u, w >> k), lh = std::max(1u, h >> k);
+        const uint64_t faceBytes = uint64_t{lw} * lh * tb;
+        if (len < faceBytes * faces || off > b.size() || len > b.size() - off)
+            throw bad("level " + std::to_string(k) + " lies outside the file");
+        std::vector<Image> level;
+        for (uint32_t face = 0; face < faces; ++face)
+            level.push_back(unpackImage(
+                f, reinterpret_cast<const unsigned char*>(b.data() + off + face * faceBytes),
+                static_cast<int>(lw), static_cast<int>(lh)));
+        t.levels.push_back(std::move(level));
+    }
+    // Key/value data: "envmap:" keys only (KTX's own describe the container).
+    const uint32_t kvdOff = load32(b, 56), kvdLen = load32(b, 60);
+    if (kvdOff <= b.size() && kvdLen <= b.size() - kvdOff) {
+        size_t at = kvdOff;
+        const size_t end = size_t{kvdOff} + kvdLen;
+        while (at + 4 <= end) {
+            const uint32_t len = load32(b, at);
+            if (len > end - at - 4) break;
+            const std::string entry = b.substr(at + 4, len);
+            const size_t nul = entry.find('\0');
+            if (nul != std::string::npos && entry.rfind("envmap:", 0) == 0) {
+                std::string value = entry.substr(nul + 1);
+                while (!value.empty() && value.back() == '\0') value.pop_back();
+                t.metadata[entry.substr(0, nul)] = value;
+            }
+            at += 4 + ((len + 3) & ~size_t{3});
+        }
+    }
+    if (format) *format = f;
+    return t;
+}
+
 }  // namespace envmap

@@ -220,3 +220,99 @@ TEST(GpuTexture, WriteRefusesWhatTheContainerCannotHold) {
     EXPECT_EQ(textureContainerOf("A.DDS"), TextureContainer::Dds);
     std::filesystem::remove_all(dir);
 }
+
+TEST(GpuTexture, DecodersReadBackWhatTheEncodersWrite) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> v(0.0f, 40.0f);
+    for (int faces : {1, 6})
+        for (TexelFormat f : {TexelFormat::RGBA16F, TexelFormat::RGBA32F, TexelFormat::B10G11R11,
+                              TexelFormat::E5B9G9R9}) {
+            GpuTexture t;
+            for (int k = 0; k < 3; ++k) {
+                std::vector<Image> level;
+                for (int face = 0; face < faces; ++face) {
+                    Image img((faces == 6 ? 8 : 16) >> k, 8 >> k, 3);
+                    for (float& p : img.pixels) p = v(rng);
+                    level.push_back(img);
+                }
+                t.levels.push_back(level);
+            }
+            t.metadata["envmap:layout"] = faces == 6 ? "cube" : "latlong";
+            for (const bool ktx2 : {true, false}) {
+                const std::string bytes = ktx2 ? encodeKtx2(t, f) : encodeDds(t, f);
+                TexelFormat got = TexelFormat::Auto;
+                const GpuTexture back =
+                    ktx2 ? decodeKtx2(bytes, "x.ktx2", &got) : decodeDds(bytes, "x.dds", &got);
+                ASSERT_EQ(got, f);
+                ASSERT_EQ(back.levels.size(), 3u);
+                for (int k = 0; k < 3; ++k) {
+                    ASSERT_EQ(back.levels[k].size(), static_cast<size_t>(faces));
+                    for (int face = 0; face < faces; ++face) {
+                        const Image& a = t.levels[k][face];
+                        const Image& b = back.levels[k][face];
+                        ASSERT_EQ(b.width, a.width);
+                        ASSERT_EQ(b.height, a.height);
+                        for (int p = 0; p < a.width * a.height; ++p) {
+                            unsigned char buf[16];
+                            float want[4];
+                            packTexel(f, a.pixels.data() + 3 * p, 3, buf);
+                            unpackTexel(f, buf, want);
+                            for (int c = 0; c < 4; ++c)
+                                ASSERT_EQ(b.pixels[4 * p + c], want[c])
+                                    << texelFormatName(f) << (ktx2 ? " ktx2" : " dds") << " level "
+                                    << k << " face " << face;
+                        }
+                    }
+                }
+                if (ktx2) {
+                    EXPECT_EQ(back.metadata.at("envmap:layout"), t.metadata.at("envmap:layout"));
+                }
+                const GpuTexture first = ktx2 ? decodeKtx2(bytes, "x.ktx2", nullptr, 1)
+                                              : decodeDds(bytes, "x.dds", nullptr, 1);
+                EXPECT_EQ(first.levels.size(), 1u);
+            }
+        }
+}
+
+TEST(GpuTexture, DecodersRefuseEveryTruncationAndForeignFormats) {
+    GpuTexture t = constantCube(4, 3, 1.0f);
+    for (const bool ktx2 : {true, false}) {
+        const std::string bytes =
+            ktx2 ? encodeKtx2(t, TexelFormat::RGBA16F) : encodeDds(t, TexelFormat::RGBA16F);
+        size_t refused = 0, lengths = 0;
+        for (size_t len = 0; len < bytes.size(); len += 7, ++lengths) {
+            try {
+                const std::string cut = bytes.substr(0, len);
+                if (ktx2)
+                    decodeKtx2(cut, "cut.ktx2", nullptr);
+                else
+                    decodeDds(cut, "cut.dds", nullptr);
+            } catch (const Error& e) {
+                ++refused;
+                EXPECT_EQ(e.kind(), ErrorKind::Input);
+                EXPECT_EQ(std::string(e.what()).rfind(ktx2 ? "cut.ktx2: " : "cut.dds: ", 0), 0u)
+                    << e.what();
+            }
+        }
+        EXPECT_EQ(refused, lengths) << "a truncated file must never decode";
+        // A format envmap does not read (KTX2 vkFormat 37, R8G8B8A8_UNORM; DDS DXGI 28).
+        std::string foreign = bytes;
+        const uint32_t code = ktx2 ? 37 : 28;
+        std::memcpy(&foreign[ktx2 ? 12 : 128], &code, 4);
+        EXPECT_THROW(
+            ktx2 ? decodeKtx2(foreign, "f.ktx2", nullptr) : decodeDds(foreign, "f.dds", nullptr),
+            Error);
+    }
+}
+
+TEST(GpuTexture, ACubeTextureReadsAsTheGlHstrip) {
+    GpuTexture t = constantCube(4, 1, 2.0f);
+    const Image img = textureLevel0AsImage(t);
+    ASSERT_EQ(img.width, 24);
+    ASSERT_EQ(img.height, 4);
+    EXPECT_EQ(img.channels, 3) << "an opaque texture reads as RGB";
+    for (int f = 0; f < 6; ++f) EXPECT_EQ(img.at(4 * f + 1, 2)[0], 2.0f + f);
+    EXPECT_EQ(img.metadata.at("envmap:layout"), "cube");
+    EXPECT_EQ(img.metadata.at("envmap:arrangement"), "hstrip");
+    EXPECT_EQ(img.metadata.at("envmap:convention"), "gl");
+}
