@@ -19,6 +19,8 @@ const char* extensionFor(const uint8_t* d, size_t n) {
     if (n >= 2 && d[0] == '#' && d[1] == '?') return ".hdr";
     if (n >= 4 && d[0] == 0x89 && d[1] == 'P' && d[2] == 'N' && d[3] == 'G') return ".png";
     if (n >= 2 && d[0] == 'P' && (d[1] == 'F' || d[1] == 'f')) return ".pfm";
+    if (n >= 4 && d[0] == 0xAB && d[1] == 'K' && d[2] == 'T' && d[3] == 'X') return ".ktx2";
+    if (n >= 4 && std::memcmp(d, "DDS ", 4) == 0) return ".dds";
     return ".exr";
 }
 

@@ -16,6 +16,10 @@ for src in "$root"/sample_maps/*.exr "$root"/sample_maps/*.hdr "$root"/../shared
         "$envmap" to-angular "$src" "$out/ang$i.$ext" --size 8 --force -q 2>/dev/null || true
     done
     "$envmap" to-cube "$src" "$out/exr$i.exr" --size 4 --arrangement exr --convention openexr --force -q 2>/dev/null || true
+    for fmt in rgba16f e5b9g9r9; do
+        "$envmap" to-cube "$src" "$out/tex$i$fmt.ktx2" --size 4 --format "$fmt" --force -q 2>/dev/null || true
+        "$envmap" to-latlong "$src" "$out/tex$i$fmt.dds" --width 16 --format "$fmt" --force -q 2>/dev/null || true
+    done
     i=$((i + 1))
 done
 cp "$root"/../shared/bad-input/openexr-fuzz/* "$out"/ 2>/dev/null || true

@@ -299,10 +299,13 @@ GpuTexture readTexture(const std::string& path, TexelFormat* format, int maxLeve
     std::error_code ec;
     const auto size = std::filesystem::file_size(path, ec);
     if (ec) throw Error(ErrorKind::Input, path + ": cannot read: " + ec.message());
-    if (maxBytes && size > maxBytes)
+    // Decoded texels take at most 4 times the file's bytes (a 4-byte packed texel becomes 4
+    // floats): the budget is checked against that before anything is read.
+    if (maxBytes && size > maxBytes / 4)
         throw Error(ErrorKind::Input,
-                    path + ": " + std::to_string(size >> 20) + " MiB, over the memory budget of " +
-                        std::to_string(maxBytes >> 20) + " MiB",
+                    path + ": " + std::to_string(size >> 20) +
+                        " MiB, over a quarter of the memory budget of " +
+                        std::to_string(maxBytes >> 20) + " MiB (decoded texels take up to 4x)",
                     Remedy::MemoryBudget);
     std::ifstream file(path, std::ios::binary);
     std::string bytes(size, '\0');

@@ -73,7 +73,8 @@ void packImage(TexelFormat f, const Image& img, unsigned char* out);
 Image unpackImage(TexelFormat f, const unsigned char* in, int w, int h);
 
 // Reads a .ktx2 / .dds file's first `maxLevels` levels (0: all), refusing a file larger
-// than `maxBytes` (0: no limit) before reading it. Throws Error(Input).
+// than a quarter of `maxBytes` (0: no limit; decoded floats take up to 4x the file's
+// bytes) before reading it. Throws Error(Input).
 GpuTexture readTexture(const std::string& path, TexelFormat* format, int maxLevels = 0,
                        size_t maxBytes = 0);
 
