@@ -139,6 +139,8 @@ GpuTexture decodeDds(const std::string& b, const std::string& path, TexelFormat*
     }
     if (w == 0 || h == 0 || w > (1u << 16) || h > (1u << 16) || levels > 32)
         throw bad("size " + std::to_string(w) + "x" + std::to_string(h));
+    if (cube && w != h)
+        throw bad("cube faces of " + std::to_string(w) + "x" + std::to_string(h) + " (not square)");
     const int faces = cube ? 6 : 1, tb = texelBytes(f);
     const uint32_t want = maxLevels > 0 ? std::min<uint32_t>(levels, maxLevels) : levels;
     GpuTexture t;

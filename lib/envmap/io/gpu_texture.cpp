@@ -321,6 +321,9 @@ Image textureLevel0AsImage(const GpuTexture& t) {
     Image img;
     if (faces.size() == 6) {
         const int n = faces[0].width;
+        for (const Image& f : faces)
+            if (f.width != n || f.height != n || f.channels != nc)
+                throw Error(ErrorKind::Input, "a cube texture's faces differ in size");
         img = Image::uninitialized(6 * n, n, nc, faces[0].channelNames);
         for (int f = 0; f < 6; ++f)
             for (int j = 0; j < n; ++j)

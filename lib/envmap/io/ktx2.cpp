@@ -220,6 +220,8 @@ GpuTexture decodeKtx2(const std::string& b, const std::string& path, TexelFormat
                    scheme = load32(b, 44);
     if (depth != 0 || layers > 1) throw bad("a volume or an array texture");
     if (faces != 1 && faces != 6) throw bad(std::to_string(faces) + " faces");
+    if (faces == 6 && w != h)
+        throw bad("cube faces of " + std::to_string(w) + "x" + std::to_string(h) + " (not square)");
     if (scheme != 0) throw bad("supercompressed (scheme " + std::to_string(scheme) + ")");
     if (w == 0 || h == 0 || w > (1u << 16) || h > (1u << 16))
         throw bad("size " + std::to_string(w) + "x" + std::to_string(h));
