@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -275,10 +276,12 @@ void writeTexture(const std::string& path, const GpuTexture& t, TexelFormat f,
     const std::string bytes =
         *container == TextureContainer::Ktx2 ? encodeKtx2(t, f) : encodeDds(t, f);
     writeTextFile(path, bytes, options);
-    if (options.notice && over)
+    if (options.notice && over) {
+        char largest[32];
+        std::snprintf(largest, sizeof largest, "%.6g", top);
         options.notice(path + ": " + std::to_string(over) + " values beyond " + texelFormatName(f) +
-                       "'s largest (about " + std::to_string(static_cast<long>(top)) +
-                       ") stored as it");
+                       "'s largest (" + largest + ") stored as it");
+    }
     if (options.notice && negative)
         options.notice(path + ": " + std::to_string(negative) + " negative values stored as 0 (" +
                        texelFormatName(f) + " is unsigned)");
