@@ -40,8 +40,6 @@ views=("30 20 10" "-70 10 -5")
 for s in "${sources[@]}"; do
     "$envmap" to-cube "$s.exr" "$s.ktx2" --size 128 "${q[@]}"
     "$envmap" to-cube "$s.exr" "${s}_b10g11r11.ktx2" --size 128 --format b10g11r11 "${q[@]}"
-    # the same cube as an image envmap reads, for its own views of the very texels three.js has
-    "$envmap" to-cube "$s.exr" "${s}_cube.exr" --size 128 --format float "${q[@]}"
     "$envmap" to-latlong "$s.exr" "${s}_threejs.hdr" --convention threejs --size 256 "${q[@]}"
     "$envmap" to-latlong "$s.exr" "${s}_gl.hdr" --size 256 "${q[@]}"
     for v in 0 1; do
@@ -50,8 +48,8 @@ for s in "${sources[@]}"; do
             "$envmap" to-perspective "$s.exr" "ref_${s}_view$v$f.pfm" --yaw "$yaw" --pitch "$pitch" \
                 --roll "$roll" --fov 90 --size 128x128 $f "${q[@]}"
         done
-        # GPUs magnify bilinearly: envmap's bilinear views of the files three.js loaded
-        "$envmap" to-perspective "${s}_cube.exr" "same_${s}_cube_view$v.pfm" --yaw "$yaw" --pitch "$pitch" \
+        # GPUs magnify bilinearly: envmap's bilinear views of the very files three.js loaded
+        "$envmap" to-perspective "$s.ktx2" "same_${s}_cube_view$v.pfm" --yaw "$yaw" --pitch "$pitch" \
             --roll "$roll" --fov 90 --size 128x128 --filter bilinear "${q[@]}"
         "$envmap" to-perspective "${s}_threejs.hdr" "same_${s}_hdr_view$v.pfm" --from-convention threejs \
             --yaw "$yaw" --pitch "$pitch" --roll "$roll" --fov 90 --size 128x128 --filter bilinear "${q[@]}"
@@ -59,7 +57,7 @@ for s in "${sources[@]}"; do
             job "three_${m%.*}_view$v.pfm" "{\"map\": \"$m\", \"width\": 128, \"height\": 128, \"fov\": 90, \"yaw\": $yaw, \"pitch\": $pitch, \"roll\": $roll}"
         done
     done
-    "$envmap" render "${s}_cube.exr" "same_${s}_cube_sphere.pfm" --object sphere --eye 1.5,0.8,2.5 \
+    "$envmap" render "$s.ktx2" "same_${s}_cube_sphere.pfm" --object sphere --eye 1.5,0.8,2.5 \
         --target 0,0,0 --fov 40 --size 192x192 --samples 2 --filter bilinear "${q[@]}"
     for f in "" --flip; do
         "$envmap" render "$s.exr" "ref_${s}_sphere$f.pfm" --object sphere --eye 1.5,0.8,2.5 --target 0,0,0 \
