@@ -36,6 +36,31 @@ std::vector<double> bruteForce(const Image& src, const Layout& L, Vec3 n, double
     return acc;
 }
 
+// Relative RMSE and worst relative texel error of a prefiltered level against bruteForce,
+// on every `stride`-th texel of levels wider than 8 texels (every texel of the others).
+struct LevelError {
+    double rel = 0, worst = 0;
+};
+LevelError levelError(const Image& level, const LayoutSpec& spec, const Image& src,
+                      const Layout& from, double alpha, int stride = 1) {
+    auto L = makeLayout(spec);
+    double se = 0, sr = 0, worst = 0;
+    int t = 0;
+    for (int j = 0; j < level.height; ++j)
+        for (int i = 0; i < level.width; ++i) {
+            Vec3 n;
+            if ((level.width > 8 && t++ % stride) || !L->direction({i + 0.5, j + 0.5}, &n))
+                continue;
+            const auto ref = bruteForce(src, from, n, alpha);
+            for (int c = 0; c < 3; ++c) {
+                const double e = level.at(i, j)[c] - ref[c];
+                se += e * e, sr += ref[c] * ref[c];
+                worst = std::max(worst, std::abs(e) / ref[c]);
+            }
+        }
+    return {std::sqrt(se / sr), worst};
+}
+
 Environment skyWithSun(double sunRadiusDeg, float sunRadiance) {
     Environment env;
     env.channels = 3;
@@ -85,21 +110,8 @@ TEST(Prefilter, LevelsMatchTheBruteForceGgxAverage) {
         EXPECT_NEAR(f0 / fs, 1.0, 1e-5);  // measured 4e-6
     }
     for (int k = 1; k < 4; ++k) {
-        auto L = makeLayout(specs[k]);
         const double alpha = std::pow(roughnessOfLevel(k, 4), 2);
-        double se = 0, sr = 0, worst = 0;
-        for (int j = 0; j < chain[k].height; ++j)
-            for (int i = 0; i < chain[k].width; ++i) {
-                Vec3 n;
-                if (!L->direction({i + 0.5, j + 0.5}, &n)) continue;
-                const auto ref = bruteForce(src, *from, n, alpha);
-                for (int c = 0; c < 3; ++c) {
-                    const double e = chain[k].at(i, j)[c] - ref[c];
-                    se += e * e, sr += ref[c] * ref[c];
-                    worst = std::max(worst, std::abs(e) / ref[c]);
-                }
-            }
-        const double rel = std::sqrt(se / sr);
+        const auto [rel, worst] = levelError(chain[k], specs[k], src, *from, alpha);
         std::printf("level %d (r %.3f): relative RMSE %.4f, worst %.4f\n", k,
                     roughnessOfLevel(k, 4), rel, worst);
         // Measured with the default 128 samples (32 at r = 1/3, whose lobe spans few texels
@@ -123,23 +135,8 @@ TEST(Prefilter, AFineSourceReadThroughTheWorkCubeMatchesTheBruteForce) {
     const std::vector<Image> chain = prefilterGGX(src, *from, level0, o);
     const auto specs = prefilterLevels(level0, 9);
     for (int k : {1, 2, 4, 8}) {
-        auto L = makeLayout(specs[k]);
         const double alpha = std::pow(roughnessOfLevel(k, 9), 2);
-        double se = 0, sr = 0, worst = 0;
-        int t = 0;
-        for (int j = 0; j < chain[k].height; ++j)
-            for (int i = 0; i < chain[k].width; ++i) {
-                Vec3 n;
-                if ((chain[k].width > 8 && t++ % 11) || !L->direction({i + 0.5, j + 0.5}, &n))
-                    continue;
-                const auto ref = bruteForce(src, *from, n, alpha);
-                for (int c = 0; c < 3; ++c) {
-                    const double e = chain[k].at(i, j)[c] - ref[c];
-                    se += e * e, sr += ref[c] * ref[c];
-                    worst = std::max(worst, std::abs(e) / ref[c]);
-                }
-            }
-        const double rel = std::sqrt(se / sr);
+        const auto [rel, worst] = levelError(chain[k], specs[k], src, *from, alpha, 11);
         std::printf("level %d (alpha %.4f): relative RMSE %.4f, worst %.4f\n", k, alpha, rel,
                     worst);
         // Measured: relative RMSE 0.08%, 0.01%, 0.03%, 0.13% and worst texel 0.57%, 0.30%,
