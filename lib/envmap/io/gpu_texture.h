@@ -72,7 +72,8 @@ void packImage(TexelFormat f, const Image& img, unsigned char* out);
 // The inverse: a w x h image of 4 channels (RGBA; A = 1 for the packed formats).
 Image unpackImage(TexelFormat f, const unsigned char* in, int w, int h);
 
-// Reads a .ktx2 / .dds file's first `maxLevels` levels (0: all), refusing a file larger
+// Reads a .ktx2 / .dds file's first `maxLevels` levels (0: all; -1 for KTX2: none, the
+// header and key/value data only), refusing a file larger
 // than a quarter of `maxBytes` (0: no limit; decoded floats take up to 4x the file's
 // bytes) before reading it. Throws Error(Input).
 GpuTexture readTexture(const std::string& path, TexelFormat* format, int maxLevels = 0,

@@ -449,9 +449,11 @@ FileInfo readFileInfo(const std::string& path) {
 
 std::string readAttribute(const std::string& path, const std::string& name) {
     if (textureContainerOf(path)) {
-        const Image img = readTextureImage(path, {}, nullptr);
-        const auto it = img.metadata.find(name);
-        return it == img.metadata.end() ? "" : it->second;
+        // KTX2 key/value data, without decoding any texel (DDS files have none).
+        if (textureContainerOf(path) != TextureContainer::Ktx2) return "";
+        const GpuTexture t = readTexture(path, nullptr, -1);
+        const auto it = t.metadata.find(name);
+        return it == t.metadata.end() ? "" : it->second;
     }
     auto in = openInput(path);
     return in->spec().get_string_attribute(name);

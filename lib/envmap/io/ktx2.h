@@ -13,10 +13,10 @@ namespace envmap {
 // The file's bytes. `f` must not be Auto. Throws Error(Usage) for an empty texture.
 std::string encodeKtx2(const GpuTexture& t, TexelFormat f);
 
-// The first `maxLevels` levels (0: all) of a KTX2 file in one of the four texel formats,
-// uncompressed (no supercompression), 2D or cube, not an array or a volume; its "envmap:"
-// key/value data as metadata. Every offset is checked against the file's size. Throws
-// Error(Input) naming `path` and what is wrong.
+// The first `maxLevels` levels (0: all; -1: none, the header and metadata only) of a KTX2 file in
+// one of the four texel formats, uncompressed (no supercompression), 2D or cube, not an array or a
+// volume; its "envmap:" key/value data as metadata. Every offset is checked against the file's
+// size. Throws Error(Input) naming `path` and what is wrong.
 GpuTexture decodeKtx2(const std::string& bytes, const std::string& path, TexelFormat* format,
                       int maxLevels = 0);
 
