@@ -59,9 +59,32 @@ BENCHMARK_CAPTURE(convert, latlong4096_to_cube1024_area, LayoutKind::LatLong, 20
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+// The same with the mip-map filter (--filter fast).
+BENCHMARK_CAPTURE(convert, latlong4096_to_cube1024_fast, LayoutKind::LatLong, 2048,
+                  LayoutKind::Cube, 1024, Filter::Fast)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// Minification: 16x and 32x (the exact area filter's fixed-point path), exact and fast.
+BENCHMARK_CAPTURE(convert, latlong4096_to_cube256_area, LayoutKind::LatLong, 2048, LayoutKind::Cube,
+                  256, Filter::Area)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(convert, latlong4096_to_cube256_fast, LayoutKind::LatLong, 2048, LayoutKind::Cube,
+                  256, Filter::Fast)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(convert, latlong4096_to_cube64_area, LayoutKind::LatLong, 2048, LayoutKind::Cube,
+                  64, Filter::Area)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 // The same with every tap's source position evaluated exactly (the reference path).
 BENCHMARK_CAPTURE(convert, latlong4096_to_cube1024_area_exactmap, LayoutKind::LatLong, 2048,
-                  LayoutKind::Cube, 1024, Filter::Area, true)
+                  LayoutKind::Cube, 1024, Filter::Fast, true)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -7,6 +7,7 @@ namespace envmap {
 
 namespace {
 constexpr Named<Filter> kFilters[] = {{Filter::Area, "area", {"box"}},
+                                      {Filter::Fast, "fast", {"mipmap"}},
                                       {Filter::Gaussian, "gaussian"},
                                       {Filter::Bilinear, "bilinear"},
                                       {Filter::Nearest, "nearest", {"point"}}};

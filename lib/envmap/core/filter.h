@@ -1,7 +1,11 @@
 // Reconstruction/integration filters of the resampler.
-//   area     (default) box over the output texel's solid angle: stratified samples over
-//            the texel, each weighted by the output's solid-angle density, read from the
-//            pyramid level whose texels match the sample spacing;
+//   area     (default) box over the output texel's solid angle. When minifying, the exact
+//            integral: every source texel, piecewise constant, split among the output
+//            texels by its exact overlap with each (resample.cpp, "exact area filter");
+//            otherwise the same as fast. In camera lookups (lookup.h) the same as fast;
+//   fast     box over the output texel's solid angle, approximately: stratified samples
+//            over the texel, each weighted by the output's solid-angle density, read from
+//            the pyramid level whose texels match the sample spacing (a mip-map filter);
 //   gaussian the same sampling over a 2x2-texel support, Gaussian weights (sigma 0.5
 //            texel): smoother, slightly softer;
 //   bilinear one bilinear lookup of the full-resolution source at the texel centre;
@@ -15,7 +19,7 @@
 
 namespace envmap {
 
-enum class Filter { Area, Gaussian, Bilinear, Nearest };
+enum class Filter { Area, Fast, Gaussian, Bilinear, Nearest };
 
 const char* filterName(Filter f);
 std::optional<Filter> parseFilter(const std::string& name);

@@ -221,6 +221,18 @@ class Layout {
     // True where dD/dp diverges at the rim (the mirror ball): first-order footprints
     // underestimate texels there.
     virtual bool singularRim() const { return false; }
+    // The inverse of extendedDirection: the position of world direction d in chart c's
+    // formula continued beyond the chart, for the exact area filter's texels that straddle
+    // a chart edge. False where the layout has no such continuation or c's formula cannot
+    // reach d (a cube face's gnomonic plane holds only the half-space in front of it).
+    bool extendedPosition(Vec3 d, int c, Vec2* p) const {
+        return localExtendedPosition(toLocal(d), c, p);
+    }
+    // The rectangle [x0, x1] x [y0, y1] of chart c's valid region, where the layout
+    // provides extendedPosition (false otherwise).
+    virtual bool chartRect(int c, double* x0, double* y0, double* x1, double* y1) const {
+        return (void)c, (void)x0, (void)y0, (void)x1, (void)y1, false;
+    }
     // The same layout at another image size, centre-sampled (pyramid levels).
     std::unique_ptr<Layout> resized(int width, int height) const;
     // Largest k such that the layout exists at (width >> k, height >> k) exactly.
@@ -240,6 +252,9 @@ class Layout {
         if (!localInside(q)) return 0.0;
         *d = localExtended(q, c);
         return localAreaElement(q);
+    }
+    virtual bool localExtendedPosition(Vec3 d, int c, Vec2* p) const {
+        return (void)d, (void)c, (void)p, false;
     }
     virtual bool localInside(Vec2 p) const = 0;
     virtual Vec3 localExtended(Vec2 p, int c) const = 0;

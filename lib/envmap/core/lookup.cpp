@@ -1,23 +1,31 @@
+#include <envmap/core/footprint.h>
 #include <envmap/core/lookup.h>
 
 #include <algorithm>
 
-#include <envmap/core/footprint.h>
-
 namespace envmap {
+namespace {
+// A camera pixel's footprint is not a texel of any layout, so the exact area filter's
+// overlaps do not apply: both box filters take the mip-map path.
+Filter lookupFilter(Filter f) {
+    return f == Filter::Fast ? Filter::Area : f;
+}
+bool usesLevels(Filter f) {
+    return f == Filter::Area || f == Filter::Fast || f == Filter::Gaussian;
+}
+}  // namespace
 
 EnvironmentLookup::EnvironmentLookup(const Image& image, const Layout& layout, Filter filter,
                                      int maxSamplesPerAxis, int threads)
-    : pyramid_(image, layout, threads,
-               filter == Filter::Area || filter == Filter::Gaussian ? -1 : 0),
-      filter_(filter),
+    : pyramid_(image, layout, threads, usesLevels(filter) ? -1 : 0),
+      filter_(lookupFilter(filter)),
       cap_(std::max(1, maxSamplesPerAxis)),
       maxLevel_(pyramid_.levels() - 1) {
-    if (filter == Filter::Area || filter == Filter::Gaussian) {
+    if (usesLevels(filter_)) {
         taps_.resize(static_cast<size_t>(cap_) * cap_);
         for (int m = 1; m <= cap_; ++m)
             for (int n = 1; n <= cap_; ++n)
-                taps_[(m - 1) * cap_ + (n - 1)] = filterTaps(filter, n, m);
+                taps_[(m - 1) * cap_ + (n - 1)] = filterTaps(filter_, n, m);
     }
 }
 

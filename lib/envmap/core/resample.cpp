@@ -1,5 +1,6 @@
 #include <envmap/core/error.h>
 #include <envmap/core/flux.h>
+#include <envmap/core/footprint.h>
 #include <envmap/core/parallel.h>
 #include <envmap/core/pyramid.h>
 #include <envmap/core/resample.h>
@@ -7,8 +8,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-
-#include <envmap/core/footprint.h>
+#include <cstdint>
+#include <limits>
 
 namespace envmap {
 namespace {
@@ -475,6 +476,643 @@ class Resampler {
     std::vector<std::vector<FilterTap>> taps_;
 };
 
+// ---------------------------------------------------------------------------------------
+// The exact area filter, for minification. Conservative remapping as climate models regrid
+// between lat-long and cubed-sphere grids (Jones 1999; Ullrich & Taylor 2015): the source
+// is piecewise constant, its texels are the data, and output texel o receives
+//     L_o = sum_s L_s A(o n s) / Omega_o,
+// A(o n s) the solid angle of the overlap of o and source texel s. It is computed by
+// scattering: each source texel's exact solid angle Omega_s is split among the output
+// texels its image covers, so one texel's overlaps sum to Omega_s by construction and the
+// flux sum_o L_o Omega_o equals sum_s L_s Omega_s to rounding, for every pair of layouts.
+//
+// The split. When minifying, a source texel is smaller than an output texel, and its image
+// in the output is the quadrilateral of its mapped corners to within its edges' sagitta
+// (about 1e-5 of a texel at 8x). The quadrilateral is clipped against the output's texel
+// grid and each piece weighted by its area times the output's area element (solid angle
+// per pixel^2), linear over the output texel; the pieces of one texel are then scaled to
+// sum to Omega_s. Most source texels lie inside one output texel and go to it whole.
+//   - A texel straddling an output chart edge (a cube face edge) is clipped in each chart's
+//     continued coordinates (Layout::extendedPosition: a face's gnomonic plane, where the
+//     edge is a straight line), so both faces receive their exact parts.
+//   - Across the lat-long seam its corners are unwrapped by the image width.
+//   - Elsewhere (lat-long poles, disc rims, octahedral folds, the paraboloid's equator, or
+//     a texel larger than two output texels) it is split into 2x2 sub-texels, recursively,
+//     whose shares are their solid angles in the source (area element at their centres);
+//     a sub-texel still unresolved at the last level goes whole to the output texel holding
+//     its centre. These are the only approximations, and they move solid angle between
+//     neighbouring output texels, never lose it.
+//   - Source texels partly outside their valid region (disc rims, edge-sampled borders)
+//     start as 8x8 sub-texels, of which those whose centre is valid carry the share.
+// Sums are fixed-point (int64 per channel, scaled to the map's largest value), so the
+// result does not depend on the thread count or the order of the additions.
+
+// Most sub-texel levels below a source texel (64x64 sub-texels).
+constexpr int kMaxDepth = 6;
+// A quadrilateral spanning more output pixels than this is split first: its chords would
+// miss its curved edges by more than the filter's accuracy allows.
+constexpr double kMaxQuadExtent = 2.0;
+// Largest distance (output pixels) between a square's mapped centre and its
+// quadrilateral's: about the sagitta of its edges. Misplaced area is about this times the
+// edge length, so 1e-3 keeps a 1:1 texel's shares within about 1e-3 of their overlaps.
+constexpr double kMaxBow = 1e-3;
+
+// A small polygon in output pixels (a clipped quadrilateral has at most 4 + 4 vertices
+// per clip line; 20 is room for the chart rectangle and the cell). Plain data: declared
+// uninitialized, copied by its n points only.
+struct Polygon {
+    struct Point {
+        double x, y;
+    };
+    int n;
+    Point v[20];
+};
+
+// The part of `in` on one side of the line x = a (axis 0) or y = a (axis 1): keepBelow
+// keeps coordinate <= a (Sutherland-Hodgman against one axis-aligned line).
+void clipAxis(const Polygon& in, int axis, double a, bool keepBelow, Polygon* out) {
+    int n = 0;
+    for (int k = 0; k < in.n; ++k) {
+        const Polygon::Point p = in.v[k], q = in.v[k + 1 == in.n ? 0 : k + 1];
+        const double cp = axis == 0 ? p.x : p.y, cq = axis == 0 ? q.x : q.y;
+        const bool pi = keepBelow ? cp <= a : cp >= a, qi = keepBelow ? cq <= a : cq >= a;
+        if (pi && n < 20) out->v[n++] = p;
+        if (pi != qi && n < 20) {
+            const double t = (a - cp) / (cq - cp);
+            Polygon::Point x{p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)};
+            (axis == 0 ? x.x : x.y) = a;
+            out->v[n++] = x;
+        }
+    }
+    out->n = n;
+}
+
+// Area and centroid (shoelace).
+double polygonArea(const Polygon& p, Vec2* centroid) {
+    double a = 0, cx = 0, cy = 0;
+    for (int k = 0; k < p.n; ++k) {
+        const Polygon::Point s = p.v[k], t = p.v[k + 1 == p.n ? 0 : k + 1];
+        const double c = s.x * t.y - t.x * s.y;
+        a += c, cx += (s.x + t.x) * c, cy += (s.y + t.y) * c;
+    }
+    if (a == 0) return 0;
+    *centroid = {cx / (3 * a), cy / (3 * a)};
+    return std::abs(0.5 * a);
+}
+
+class ExactArea {
+  public:
+    // A share of one source texel: output texel index and weight (a fraction of Omega_s).
+    struct Piece {
+        size_t cell;
+        double weight;
+    };
+
+    ExactArea(const Image& src, const Layout& from, const Layout& to, int threads,
+              const std::vector<double>& maxAbs)
+        : src_(src), from_(from), to_(to), nc_(src.channels), ow_(to.width()), oh_(to.height()) {
+        // Lat-long rows have one solid angle (centre-sampled): kept per row; other
+        // layouts' texel solid angles are looked up (cube faces share one cached table).
+        // The output's solid angle per pixel^2 at each texel centre and its slope across
+        // the texel (differences a quarter texel either side), the pieces' density; NaN
+        // marks texels partly outside the valid region, evaluated exactly per piece.
+        const size_t n = static_cast<size_t>(ow_) * oh_;
+        rho_.assign(n, 0.0f), gx_.assign(n, 0.0f), gy_.assign(n, 0.0f);
+        std::vector<double> rowMax(oh_, 0.0);
+        parallelFor(oh_, threads, [&](int j) {
+            std::vector<double> om(ow_);
+            to_.rowSolidAngles(j, om.data());
+            rowMax[j] = *std::max_element(om.begin(), om.end());
+            for (int i = 0; i < ow_; ++i) {
+                const size_t k = static_cast<size_t>(j) * ow_ + i;
+                if (!(om[i] > 0)) continue;
+                if (to_.texelPartial(i, j)) {
+                    rho_[k] = std::numeric_limits<float>::quiet_NaN();
+                    continue;
+                }
+                const Vec2 c{i + 0.5, j + 0.5};
+                rho_[k] = static_cast<float>(to_.areaElement(c));
+                gx_[k] = static_cast<float>(
+                    2 * (to_.areaElement({c.x + 0.25, c.y}) - to_.areaElement({c.x - 0.25, c.y})));
+                gy_[k] = static_cast<float>(
+                    2 * (to_.areaElement({c.x, c.y + 0.25}) - to_.areaElement({c.x, c.y - 0.25})));
+            }
+        });
+        const double maxOmega = *std::max_element(rowMax.begin(), rowMax.end());
+        // 2^60 for the largest possible sum: 8x headroom below int64's range for the shares
+        // the last sub-texel level moves between neighbours.
+        scale_.resize(nc_);
+        for (int c = 0; c < nc_; ++c)
+            scale_[c] =
+                maxAbs[c] > 0 && maxOmega > 0 ? std::ldexp(1.0, 60) / (maxAbs[c] * maxOmega) : 0.0;
+        periodicX_ = to_.spec().kind == LayoutKind::LatLong && !to_.spec().edgeSampled();
+        outMultiChart_ =
+            to_.spec().kind == LayoutKind::Cube || to_.spec().kind == LayoutKind::Paraboloid;
+        const LayoutKind fk = from_.spec().kind;
+        multiChart_ = fk == LayoutKind::Cube || fk == LayoutKind::Paraboloid;
+        maybePartial_ = from_.spec().edgeSampled() || fk == LayoutKind::Angular ||
+                        fk == LayoutKind::MirrorBall || fk == LayoutKind::Paraboloid;
+        double rect[4];
+        hasRects_ = to_.chartRect(0, &rect[0], &rect[1], &rect[2], &rect[3]);
+        setUpSeparableSource();
+    }
+
+    size_t cells() const { return static_cast<size_t>(ow_) * oh_; }
+
+    // Source rows [j0, j1): add(cell, value, solid angle) for each share of each texel.
+    template <typename Add>
+    void rows(int j0, int j1, const Add& add) const {
+        const int w = from_.width();
+        std::vector<double> om(w), run(nc_);
+        std::vector<int> charts(w, 0), prevCharts;
+        std::vector<Vertex> top(w + 1), bottom(w + 1);
+        std::vector<Piece> pieces;
+        bool haveBottom = false;
+        for (int j = j0; j < j1; ++j) {
+            from_.rowSolidAngles(j, om.data());
+            if (multiChart_)
+                for (int i = 0; i < w; ++i) charts[i] = from_.chart({i + 0.5, j + 0.5});
+            if (haveBottom && charts == prevCharts)
+                std::swap(top, bottom);
+            else
+                vertexLine(j, charts, top.data());
+            vertexLine(j + 1, charts, bottom.data());
+            haveBottom = true, prevCharts = charts;
+            // Consecutive texels wholly inside one output texel are summed first (in
+            // double, in texel order) and added once.
+            long long runCell = -1;
+            auto flush = [&] {
+                if (runCell >= 0) add(static_cast<size_t>(runCell), run.data());
+                runCell = -1;
+            };
+            for (int i = 0; i < w; ++i) {
+                if (!(om[i] > 0)) continue;
+                const float* v = src_.at(i, j);
+                const bool partial = maybePartial_ && from_.texelPartial(i, j);
+                // Corners in order (i, j), (i+1, j), (i+1, j+1), (i, j+1); a right-hand
+                // corner on a chart boundary is recomputed with this texel's chart.
+                Vertex c[4] = {top[i], top[i + 1], bottom[i + 1], bottom[i]};
+                if (i + 1 < w && charts[i + 1] != charts[i]) {
+                    c[1] = vertex({double(i + 1), double(j)}, charts[i]);
+                    c[2] = vertex({double(i + 1), double(j + 1)}, charts[i]);
+                }
+                if (!partial && c[0].cell >= 0 && c[0].cell == c[1].cell &&
+                    c[0].cell == c[2].cell && c[0].cell == c[3].cell) {
+                    if (c[0].cell != runCell) {
+                        flush();
+                        runCell = c[0].cell;
+                        std::fill(run.begin(), run.end(), 0.0);
+                    }
+                    for (int k = 0; k < nc_; ++k) run[k] += double(v[k]) * om[i];
+                    continue;
+                }
+                pieces.clear();
+                const Vec2 s0{double(i), double(j)};
+                if (partial) {
+                    splitPartial(s0, charts[i], pieces);
+                } else if (separable_) {
+                    const Vertex centre =
+                        vertexAt(rowMid_[j].x * eastMid_[i] + rowMid_[j].y * north_);
+                    distribute(s0, 1.0, charts[i], c, 1.0, 0, pieces, &centre);
+                } else {
+                    distribute(s0, 1.0, charts[i], c, 1.0, 0, pieces);
+                }
+                flush();
+                std::vector<double> share(nc_);
+                for (const Piece& p : pieces) {
+                    for (int k = 0; k < nc_; ++k) share[k] = double(v[k]) * om[i] * p.weight;
+                    add(p.cell, share.data());
+                }
+            }
+            flush();
+        }
+    }
+
+    // Fixed-point sums of value x solid angle: every addition exact, so the result does
+    // not depend on their order.
+    void addFixed(std::int64_t* acc, size_t cell, const double* f) const {
+        std::int64_t* a = acc + cell * nc_;
+        for (int c = 0; c < nc_; ++c) {
+            const double x = f[c] * scale_[c];  // rounded half away from zero
+            a[c] += static_cast<std::int64_t>(x >= 0 ? x + 0.5 : x - 0.5);
+        }
+    }
+
+    // The output image from the summed fixed-point accumulators.
+    void finish(const std::int64_t* acc, Image& out, int threads) const {
+        parallelFor(oh_, threads, [&](int j) {
+            std::vector<double> om(ow_);
+            to_.rowSolidAngles(j, om.data());
+            float* o = out.at(0, j);
+            const std::int64_t* a = acc + static_cast<size_t>(j) * ow_ * nc_;
+            for (int i = 0; i < ow_; ++i, o += nc_, a += nc_)
+                for (int c = 0; c < nc_; ++c)
+                    o[c] = om[i] > 0 && scale_[c] > 0
+                               ? static_cast<float>(double(a[c]) / (scale_[c] * om[i]))
+                               : 0.0f;
+        });
+    }
+
+  private:
+    // A source grid point: its direction and output position, and the output texel holding
+    // that position (-1 outside the image).
+    struct Vertex {
+        Vec3 d;
+        Vec2 p;
+        long long cell = -1;
+    };
+
+    Vertex vertexAt(Vec3 d) const {
+        Vertex v;
+        v.d = d;
+        v.p = to_.lookupPosition(d);
+        // Positions are never negative: truncation is floor (std::floor is a call without SSE4.1).
+        if (v.p.x >= 0 && v.p.y >= 0) {
+            const int ix = static_cast<int>(v.p.x), iy = static_cast<int>(v.p.y);
+            if (ix < ow_ && iy < oh_) v.cell = static_cast<long long>(iy) * ow_ + ix;
+        }
+        return v;
+    }
+    Vertex vertex(Vec2 s, int chart) const { return vertexAt(from_.extendedDirection(s, chart)); }
+
+    // The grid points of source line y, each with the chart of the texel to its right (the
+    // last with its left neighbour's).
+    void vertexLine(int y, const std::vector<int>& charts, Vertex* out) const {
+        const int w = from_.width();
+        if (separable_) {
+            // D = cos(lat) E(x) + sin(lat) N (see setUpSeparableSource).
+            const Vec3 d0 = from_.extendedDirection({0.0, double(y)}, 0);
+            const double sl = dot(north_, d0), cl = dot(east_[0], d0);
+            for (int x = 0; x <= w; ++x) out[x] = vertexAt(cl * east_[x] + sl * north_);
+            return;
+        }
+        for (int x = 0; x <= w; ++x)
+            out[x] = vertex({double(x), double(y)}, charts[std::min(x, w - 1)]);
+    }
+
+    // A lat-long source's grid directions are D = cos(lat) E(lon) + sin(lat) N in every
+    // preset (the formula times a fixed frame, layout.h): E(x) on the equator, N the pole.
+    // Computed from the layout itself and checked on a few points; other sources evaluate
+    // every grid point.
+    void setUpSeparableSource() {
+        separable_ = false;
+        if (from_.spec().kind != LayoutKind::LatLong) return;
+        const int w = from_.width(), h = from_.height();
+        east_.resize(w + 1);
+        for (int x = 0; x <= w; ++x) east_[x] = from_.extendedDirection({double(x), 0.5 * h}, 0);
+        Vec3 n = normalize(cross(east_[0], east_[w / 4]));
+        if (dot(n, from_.extendedDirection({0.5 * w, 0.25 * h}, 0)) < 0) n = -1.0 * n;
+        north_ = n;
+        for (int k = 0; k < 7; ++k) {
+            const double x = std::fmod(k * 0.37 + 0.05, 1.0) * w;
+            const double y = std::floor(std::fmod(k * 0.29 + 0.02, 1.0) * h);
+            const int xi = static_cast<int>(x);
+            const Vec3 d0 = from_.extendedDirection({0.0, y}, 0);
+            const Vec3 s = dot(east_[0], d0) * east_[xi] + dot(north_, d0) * north_;
+            if (length(s - from_.extendedDirection({double(xi), y}, 0)) > 1e-12) return;
+        }
+        separable_ = true;
+        // The same at texel centres, for the slow path's straightness check.
+        eastMid_.resize(w), rowMid_.resize(h);
+        for (int x = 0; x < w; ++x) eastMid_[x] = from_.extendedDirection({x + 0.5, 0.5 * h}, 0);
+        for (int y = 0; y < h; ++y) {
+            const Vec3 d0 = from_.extendedDirection({0.5, y + 0.5}, 0);
+            rowMid_[y] = {dot(eastMid_[0], d0), dot(north_, d0)};
+        }
+    }
+
+    // The source texel square at s0 (side `size`, source chart sc) whose corners are c[],
+    // carrying `share` of its texel: pieces appended with weights summing to `share`.
+    void distribute(Vec2 s0, double size, int sc, const Vertex* c, double share, int depth,
+                    std::vector<Piece>& pieces, const Vertex* centre = nullptr) const {
+        const size_t first = pieces.size();
+        const Vec2 mid{s0.x + 0.5 * size, s0.y + 0.5 * size};
+        // The square's centre must map to its quadrilateral's bilinear centre (the mean of
+        // its corners) within kMaxBow: else its edges are curved enough for their chords to
+        // misplace its shares, and it is split.
+        // (A quadrilateral under 1/16 output pixel bows by less than kMaxBow wherever the
+        // output map's curvature is under 2 per pixel, i.e. except within a pixel of a
+        // singular point, where texels are not that small: no centre needed.)
+        if (depth == 0 && tiny(c)) {
+            if (clip(c, pieces)) {
+                double sum = 0;
+                for (size_t k = first; k < pieces.size(); ++k) sum += pieces[k].weight;
+                if (sum > 0) {
+                    for (size_t k = first; k < pieces.size(); ++k) pieces[k].weight *= share / sum;
+                    return;
+                }
+                pieces.resize(first);
+            }
+        }
+        const Vertex m = centre ? *centre : vertex(mid, sc);
+        if (depth >= kMaxDepth || straight(c, m)) {
+            if (clip(c, pieces)) {
+                double sum = 0;
+                for (size_t k = first; k < pieces.size(); ++k) sum += pieces[k].weight;
+                if (sum > 0) {
+                    for (size_t k = first; k < pieces.size(); ++k) pieces[k].weight *= share / sum;
+                    return;
+                }
+                pieces.resize(first);
+            }
+        }
+        if (depth >= kMaxDepth) {
+            if (m.cell >= 0) pieces.push_back({static_cast<size_t>(m.cell), share});
+            return;
+        }
+        // 2x2 sub-squares: the 5 new grid points, and shares from the source's own density.
+        const double h = 0.5 * size;
+        const Vertex e[5] = {vertex({mid.x, s0.y}, sc), vertex({s0.x + size, mid.y}, sc),
+                             vertex({mid.x, s0.y + size}, sc), vertex({s0.x, mid.y}, sc), m};
+        const Vertex sub[4][4] = {{c[0], e[0], e[4], e[3]},
+                                  {e[0], c[1], e[1], e[4]},
+                                  {e[4], e[1], c[2], e[2]},
+                                  {e[3], e[4], e[2], c[3]}};
+        const Vec2 origin[4] = {s0, {mid.x, s0.y}, mid, {s0.x, mid.y}};
+        double wts[4], sum = 0;
+        for (int k = 0; k < 4; ++k)
+            sum += wts[k] = from_.areaElement({origin[k].x + 0.5 * h, origin[k].y + 0.5 * h});
+        for (int k = 0; k < 4; ++k)
+            distribute(origin[k], h, sc, sub[k], sum > 0 ? share * wts[k] / sum : 0.25 * share,
+                       depth + 1, pieces);
+    }
+
+    // A texel partly outside the source's valid region: 8x8 sub-texels, those whose centre
+    // is valid sharing the texel by their area elements.
+    void splitPartial(Vec2 s0, int sc, std::vector<Piece>& pieces) const {
+        constexpr int kSub = 8;
+        const double h = 1.0 / kSub;
+        double wts[kSub][kSub], sum = 0;
+        for (int b = 0; b < kSub; ++b)
+            for (int a = 0; a < kSub; ++a) {
+                const Vec2 m{s0.x + (a + 0.5) * h, s0.y + (b + 0.5) * h};
+                wts[b][a] = from_.inside(m) ? from_.areaElement(m) : 0.0;
+                sum += wts[b][a];
+            }
+        if (!(sum > 0)) {  // a sliver: whole to the output texel of its valid point
+            const Vertex m = vertex(from_.nearestValid({s0.x + 0.5, s0.y + 0.5}), sc);
+            if (m.cell >= 0) pieces.push_back({static_cast<size_t>(m.cell), 1.0});
+            return;
+        }
+        Vertex grid[kSub + 1][kSub + 1];
+        for (int b = 0; b <= kSub; ++b)
+            for (int a = 0; a <= kSub; ++a) grid[b][a] = vertex({s0.x + a * h, s0.y + b * h}, sc);
+        for (int b = 0; b < kSub; ++b)
+            for (int a = 0; a < kSub; ++a) {
+                if (!(wts[b][a] > 0)) continue;
+                const Vertex c[4] = {grid[b][a], grid[b][a + 1], grid[b + 1][a + 1],
+                                     grid[b + 1][a]};
+                distribute({s0.x + a * h, s0.y + b * h}, h, sc, c, wts[b][a] / sum, 3, pieces);
+            }
+    }
+
+    // Clips the quadrilateral of output positions c[] against the output grid, appending
+    // pieces with unnormalized weights (area x area element). False when the quadrilateral
+    // cannot be clipped as it is (it crosses a chart edge without continued coordinates,
+    // wraps around a pole, or is too large for its chords).
+    bool clip(const Vertex* c, std::vector<Piece>& pieces) const {
+        const int ch = outMultiChart_ ? to_.chart(c[0].p) : 0;
+        bool oneChart = ch >= 0;
+        for (int k = 1; k < 4 && outMultiChart_; ++k)
+            oneChart = oneChart && to_.chart(c[k].p) == ch;
+        Polygon q;
+        q.n = 4;
+        for (int k = 0; k < 4; ++k) q.v[k] = {c[k].p.x, c[k].p.y};
+        if (oneChart) {
+            if (periodicX_)
+                for (int k = 1; k < 4; ++k) {
+                    if (q.v[k].x - q.v[0].x > 0.5 * ow_) q.v[k].x -= ow_;
+                    if (q.v[0].x - q.v[k].x > 0.5 * ow_) q.v[k].x += ow_;
+                }
+            if (!small(q)) return false;
+            clipToCells(q, ch, nullptr, pieces);
+            return true;
+        }
+        if (!hasRects_) return false;
+        // Each chart holding a corner: the quadrilateral in its continued coordinates,
+        // clipped to its rectangle.
+        int seen[4], ns = 0;
+        for (int k = 0; k < 4; ++k) {
+            const int f = to_.chart(c[k].p);
+            if (f < 0 || std::find(seen, seen + ns, f) != seen + ns) continue;
+            seen[ns++] = f;
+        }
+        const size_t first = pieces.size();
+        for (int s = 0; s < ns; ++s) {
+            Polygon e;
+            e.n = 4;
+            for (int k = 0; k < 4; ++k) {
+                Vec2 p;
+                if (!to_.extendedPosition(c[k].d, seen[s], &p)) {
+                    pieces.resize(first);
+                    return false;
+                }
+                e.v[k] = {p.x, p.y};
+            }
+            double rect[4];
+            if (!small(e) || !to_.chartRect(seen[s], &rect[0], &rect[1], &rect[2], &rect[3])) {
+                pieces.resize(first);
+                return false;
+            }
+            clipToCells(e, seen[s], rect, pieces);
+        }
+        return true;
+    }
+
+    // True when centre m is within kMaxBow of the corners' mean (unwrapped across the
+    // lat-long seam; a quadrilateral around a pole is not straight).
+    // Corners in another chart than the centre's are taken in its continued coordinates.
+    bool straight(const Vertex* c, const Vertex& m) const {
+        const int ch = to_.chart(m.p);
+        double sx = 0, sy = 0;
+        for (int k = 0; k < 4; ++k) {
+            Vec2 p = c[k].p;
+            if (to_.chart(p) != ch && !(hasRects_ && to_.extendedPosition(c[k].d, ch, &p)))
+                return false;
+            if (periodicX_ && p.x - m.p.x > 0.5 * ow_) p.x -= ow_;
+            if (periodicX_ && m.p.x - p.x > 0.5 * ow_) p.x += ow_;
+            sx += p.x, sy += p.y;
+        }
+        return std::hypot(0.25 * sx - m.p.x, 0.25 * sy - m.p.y) <= kMaxBow;
+    }
+
+    // All four corners within 1/16 pixel of each other, in one chart.
+    static bool tiny(const Vertex* c) {
+        double x0 = c[0].p.x, x1 = x0, y0 = c[0].p.y, y1 = y0;
+        for (int k = 1; k < 4; ++k)
+            x0 = std::min(x0, c[k].p.x), x1 = std::max(x1, c[k].p.x), y0 = std::min(y0, c[k].p.y),
+            y1 = std::max(y1, c[k].p.y);
+        return x1 - x0 <= 0.0625 && y1 - y0 <= 0.0625;
+    }
+
+    static bool small(const Polygon& q) {
+        double x0 = q.v[0].x, x1 = x0, y0 = q.v[0].y, y1 = y0;
+        for (int k = 1; k < q.n; ++k)
+            x0 = std::min(x0, q.v[k].x), x1 = std::max(x1, q.v[k].x), y0 = std::min(y0, q.v[k].y),
+            y1 = std::max(y1, q.v[k].y);
+        return x1 - x0 <= kMaxQuadExtent && y1 - y0 <= kMaxQuadExtent;
+    }
+
+    // Pieces of polygon q (output positions, chart ch) in each output texel, within rect
+    // {x0, y0, x1, y1} when given. Strips of columns, then cells of each strip.
+    void clipToCells(const Polygon& q0, int ch, const double* rect,
+                     std::vector<Piece>& pieces) const {
+        Polygon buf[3];
+        Polygon* q = &buf[0];
+        if (rect) {
+            clipAxis(q0, 0, rect[0], false, &buf[1]), clipAxis(buf[1], 0, rect[2], true, &buf[0]);
+            clipAxis(buf[0], 1, rect[1], false, &buf[1]),
+                clipAxis(buf[1], 1, rect[3], true, &buf[0]);
+            if (q->n < 3) return;
+        } else {
+            *q = q0;
+        }
+        double xmin = q->v[0].x, xmax = xmin, ymin = q->v[0].y, ymax = ymin;
+        for (int k = 1; k < q->n; ++k)
+            xmin = std::min(xmin, q->v[k].x), xmax = std::max(xmax, q->v[k].x),
+            ymin = std::min(ymin, q->v[k].y), ymax = std::max(ymax, q->v[k].y);
+        const int ix0 = static_cast<int>(std::floor(xmin)),
+                  ix1 = static_cast<int>(std::floor(xmax));
+        const int iy0 = static_cast<int>(std::floor(ymin)),
+                  iy1 = static_cast<int>(std::floor(ymax));
+        auto emit = [&](int ix, int iy, double area, Vec2 m) {
+            if (!(area > 0) || iy < 0 || iy >= oh_) return;
+            const int cx = periodicX_ ? ((ix % ow_) + ow_) % ow_ : ix;
+            if (cx < 0 || cx >= ow_) return;
+            m.x += cx - ix;  // the centroid in the texel's own coordinates
+            const double rho = density(cx, iy, ch, m);
+            if (rho > 0) pieces.push_back({static_cast<size_t>(iy) * ow_ + cx, area * rho});
+        };
+        if (ix1 - ix0 + iy1 - iy0 == 1) {
+            // One grid line through the polygon (most texels a seam of the output grid
+            // crosses): the part below it, and the rest by difference.
+            const int axis = ix1 > ix0 ? 0 : 1;
+            clipAxis(*q, axis, axis == 0 ? ix1 : iy1, true, &buf[1]);
+            Vec2 mAll, mLo{};
+            const double all = polygonArea(*q, &mAll);
+            const double lo = buf[1].n >= 3 ? polygonArea(buf[1], &mLo) : 0.0, hi = all - lo;
+            emit(ix0, iy0, lo, mLo);
+            if (hi > 1e-12 * all)
+                emit(ix1, iy1, hi,
+                     {(all * mAll.x - lo * mLo.x) / hi, (all * mAll.y - lo * mLo.y) / hi});
+            return;
+        }
+        Polygon* rest = q;
+        Polygon* spare = &buf[1];
+        for (int ix = ix0; ix <= ix1 && rest->n >= 3; ++ix) {
+            Polygon* col = rest;
+            if (ix < ix1) {
+                clipAxis(*rest, 0, ix + 1.0, true, &buf[2]);
+                clipAxis(*rest, 0, ix + 1.0, false, spare);
+                std::swap(rest, spare);
+                col = &buf[2];
+            }
+            Polygon cellBuf, rowBuf[2];
+            Polygon* colRest = col;
+            for (int iy = iy0; iy <= iy1 && colRest->n >= 3; ++iy) {
+                Polygon* cell = colRest;
+                if (iy < iy1) {
+                    Polygon* next = colRest == &rowBuf[0] ? &rowBuf[1] : &rowBuf[0];
+                    clipAxis(*colRest, 1, iy + 1.0, true, &cellBuf);
+                    clipAxis(*colRest, 1, iy + 1.0, false, next);
+                    colRest = next;
+                    cell = &cellBuf;
+                }
+                if (cell->n < 3) continue;
+                Vec2 m;
+                const double area = polygonArea(*cell, &m);
+                emit(ix, iy, area, m);
+            }
+        }
+    }
+
+    // The output's solid angle per pixel^2 at m in texel (i, j) of chart ch: linear over
+    // the texel, or evaluated (0 outside the valid region) where the texel is partial.
+    double density(int i, int j, int ch, Vec2 m) const {
+        const size_t k = static_cast<size_t>(j) * ow_ + i;
+        if (std::isnan(rho_[k])) {
+            Vec3 d;
+            return to_.tap(m, ch, &d);
+        }
+        return rho_[k] + gx_[k] * (m.x - i - 0.5) + gy_[k] * (m.y - j - 0.5);
+    }
+
+    const Image& src_;
+    const Layout& from_;
+    const Layout& to_;
+    const int nc_, ow_, oh_;
+    std::vector<double> scale_;
+    std::vector<float> rho_, gx_, gy_;
+    bool periodicX_ = false, hasRects_ = false, separable_ = false;
+    bool multiChart_ = false, maybePartial_ = false;  // of the source
+    bool outMultiChart_ = false;
+    std::vector<Vec3> east_, eastMid_;
+    std::vector<Vec2> rowMid_;  // (cos lat, sin lat) of each row's centre line
+    Vec3 north_;
+};
+
+// The exact area filter when it applies (see ExactArea): every source value finite, and its
+// per-thread fixed-point sums and density model taking no more memory than the pyramid the
+// mip-map path would build (a third of the source), which holds from about 2.5x
+// minification (one thread) or 3.5x (two). Otherwise false.
+bool exactArea(const Image& src, const Layout& from, const Layout& to, int threads,
+               const ResampleOptions& opt, ResampleResult* res) {
+    const size_t inValues = src.pixels.size();
+    const size_t outValues = static_cast<size_t>(to.width()) * to.height() * src.channels;
+    const size_t budget = inValues * sizeof(float) / 3;
+    // Per output texel: the fixed-point sums (8 bytes per value per thread) and the
+    // density model (3 floats, shared).
+    const size_t outTexels = static_cast<size_t>(to.width()) * to.height();
+    const size_t shared = 3 * sizeof(float) * outTexels;
+    const int maxThreads =
+        budget > shared
+            ? static_cast<int>(std::min<size_t>(threads, (budget - shared) / (8 * outValues)))
+            : 0;
+    if (maxThreads < 1) return false;
+    const int nc = src.channels;
+    // Largest |value| per channel (the fixed-point scale); any NaN or infinity declines.
+    std::vector<std::vector<double>> rowMax(src.height, std::vector<double>(nc, 0.0));
+    std::atomic<bool> finite{true};
+    parallelFor(src.height, threads, [&](int j) {
+        const float* row = src.at(0, j);
+        for (int i = 0; i < src.width; ++i)
+            for (int c = 0; c < nc; ++c) {
+                const float v = row[i * nc + c];
+                if (!std::isfinite(v)) finite = false;
+                rowMax[j][c] = std::max(rowMax[j][c], double(std::abs(v)));
+            }
+    });
+    if (!finite) return false;
+    std::vector<double> maxAbs(nc, 0.0);
+    for (const auto& r : rowMax)
+        for (int c = 0; c < nc; ++c) maxAbs[c] = std::max(maxAbs[c], r[c]);
+
+    const ExactArea ea(src, from, to, threads, maxAbs);
+    std::atomic<int> rowsDone{0};
+    auto progress = [&](int rows) {
+        const int done = rowsDone += rows;
+        if (opt.progress) opt.progress(static_cast<double>(done) / src.height);
+    };
+    const int chunkRows = 8, chunks = (src.height + chunkRows - 1) / chunkRows;
+    std::vector<std::vector<std::int64_t>> acc(maxThreads);
+    std::atomic<int> next{0};
+    parallelFor(maxThreads, maxThreads, [&](int t) {
+        acc[t].assign(ea.cells() * nc, 0);
+        std::int64_t* a = acc[t].data();
+        for (int k; (k = next++) < chunks;) {
+            const int j0 = k * chunkRows, j1 = std::min(src.height, j0 + chunkRows);
+            ea.rows(j0, j1, [&](size_t cell, const double* f) { ea.addFixed(a, cell, f); });
+            progress(j1 - j0);
+        }
+    });
+    for (int t = 1; t < maxThreads; ++t)
+        for (size_t k = 0; k < acc[0].size(); ++k) acc[0][k] += acc[t][k];
+    res->image = Image::uninitialized(to.width(), to.height(), nc, src.channelNames);
+    res->image.metadata = src.metadata;
+    ea.finish(acc[0].data(), res->image, threads);
+    return true;
+}
+
 }  // namespace
 
 ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
@@ -486,9 +1124,18 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
                         std::to_string(from.width()) + "x" + std::to_string(from.height()));
     const int threads = resolveThreads(opt.threads);
     const int nc = src.channels;
-    const Resampler r(src, from, to, opt, threads);
-
     ResampleResult res;
+    if (opt.filter == Filter::Area && exactArea(src, from, to, threads, opt, &res)) {
+        res.fluxIn = computeFlux(src, from, threads);
+        res.fluxOut = computeFlux(res.image, to, threads);
+        res.relativeFluxDifference = relativeFluxDifference(res.fluxIn, res.fluxOut);
+        return res;
+    }
+    // Everything else, and the area filter where the exact one declines: the mip-map path.
+    ResampleOptions mip = opt;
+    if (mip.filter == Filter::Fast) mip.filter = Filter::Area;
+    const Resampler r(src, from, to, mip, threads);
+
     res.image = Image::uninitialized(to.width(), to.height(), nc, src.channelNames);
     res.image.metadata = src.metadata;
     Image& out = res.image;

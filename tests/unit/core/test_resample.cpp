@@ -1,7 +1,7 @@
 // The resampler against exact texel averages of analytic environments, every pair of
 // layouts; aliasing, seams, determinism, HDR range and channels.
-#include <envmap/core/flux.h>
 #include <envmap/analysis/environment.h>
+#include <envmap/core/flux.h>
 #include <envmap/core/resample.h>
 #include <gtest/gtest.h>
 
@@ -170,20 +170,73 @@ double maxAbsDeviation(const Image& img, const Layout& L, double target) {
 }
 }  // namespace
 
+// ---- The exact area filter (minification): overlaps of the source's texels ----
+
+namespace {
+// An independent integral of the piecewise-constant source over each output texel: s x s
+// sample points per output texel, each weighted by the output's area element and reading
+// the source texel holding its direction. It converges to the exact area filter's answer
+// as s grows (for texels resolved by the samples), which is what the tests check.
+Image bruteForceBox(const Image& src, const Layout& from, const Layout& to, int s) {
+    Image out(to.width(), to.height(), src.channels);
+    for (int j = 0; j < to.height(); ++j)
+        for (int i = 0; i < to.width(); ++i) {
+            if (!(to.texelSolidAngle(i, j) > 0)) continue;
+            std::vector<double> sum(src.channels, 0.0);
+            double wsum = 0;
+            const int ch = to.chart({i + 0.5, j + 0.5});
+            for (int b = 0; b < s; ++b)
+                for (int a = 0; a < s; ++a) {
+                    Vec3 d;
+                    const double w = to.tap({i + (a + 0.5) / s, j + (b + 0.5) / s}, ch, &d);
+                    if (!(w > 0)) continue;
+                    const Vec2 p = from.position(d);
+                    const int si = std::clamp(int(p.x), 0, from.width() - 1);
+                    const int sj = std::clamp(int(p.y), 0, from.height() - 1);
+                    for (int c = 0; c < src.channels; ++c) sum[c] += w * src.at(si, sj)[c];
+                    wsum += w;
+                }
+            if (wsum > 0)
+                for (int c = 0; c < src.channels; ++c) out.at(i, j)[c] = float(sum[c] / wsum);
+        }
+    return out;
+}
+
+// Independent random values per texel, from 0.01 to 100 (a rough HDR photograph).
+Image noise(const Layout& L, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-2, 2);
+    Image img(L.width(), L.height(), 3);
+    for (float& v : img.pixels) v = float(std::pow(10.0, u(rng)));
+    return img;
+}
+
+}  // namespace
+
 TEST(Resample, MinificationDoesNotAlias) {
+    // A box over a cube texel's footprint, which is not aligned with the checkerboard's
+    // squares, leaves a residue even when exact (0.029 at 8x): the area filter must leave
+    // no more than the exact integral does (brute force, 64 x 64 points per texel), and
+    // the mip-map filter stays near it.
     auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 1024));
     Image src = checkerboard(2048, 1024);
     for (int factor : {8, 16}) {
         for (LayoutKind k : {LayoutKind::LatLong, LayoutKind::Cube}) {
             const int size = k == LayoutKind::LatLong ? 1024 / factor : int(2048 / kPi / factor);
             auto to = makeLayout(LayoutSpec::withSize(k, size));
-            ResampleOptions area, nearest;
+            ResampleOptions area, fast, nearest;
+            fast.filter = Filter::Fast;
             nearest.filter = Filter::Nearest;
             const double ea = maxAbsDeviation(resample(src, *from, *to, area).image, *to, 0.5);
+            const double ef = maxAbsDeviation(resample(src, *from, *to, fast).image, *to, 0.5);
             const double en = maxAbsDeviation(resample(src, *from, *to, nearest).image, *to, 0.5);
-            std::printf("[alias] %dx to %-28s area filter max |err| %.4f, nearest %.4f\n", factor,
-                        to->spec().describe().c_str(), ea, en);
-            EXPECT_LT(ea, 0.02) << factor << "x";
+            const double eb = maxAbsDeviation(bruteForceBox(src, *from, *to, 64), *to, 0.5);
+            std::printf(
+                "[alias] %dx to %-28s max |err|: area %.4f, exact integral %.4f, fast "
+                "%.4f, nearest %.4f\n",
+                factor, to->spec().describe().c_str(), ea, eb, ef, en);
+            EXPECT_LT(ea, eb + 2e-3) << factor << "x";
+            EXPECT_LT(ef, 0.02) << factor << "x";
             EXPECT_GT(en, 0.4) << "point sampling should alias";
         }
     }
@@ -301,5 +354,46 @@ TEST(Resample, InterpolatedMapAgreesWithTheExactMap) {
         }
         std::printf("[resample] %s, interpolated vs exact map: worst rel. RMSE %.2e (%s)\n",
                     filterName(f), worst, worstPair.c_str());
+    }
+}
+
+TEST(ExactArea, ConvergesToABruteForceIntegralOfTheSourceTexels) {
+    // Noise sources (every texel independent: any misplaced share shows) at 8x and 2x the
+    // output's resolution, for pairs that exercise every seam kind. The brute force at s and
+    // 2s samples per output texel side: its own error is about |b_s - b_2s|, and the exact
+    // filter must sit closer to b_2s than b_s does.
+    struct Pair {
+        LayoutSpec from, to;
+    };
+    const std::vector<Pair> pairs = {
+        {LayoutSpec::withSize(LayoutKind::LatLong, 256),
+         LayoutSpec::withSize(LayoutKind::Cube, 16)},
+        {LayoutSpec::withSize(LayoutKind::Cube, 128, Convention::GL, CubeArrangement::HStrip),
+         LayoutSpec::withSize(LayoutKind::LatLong, 16)},
+        {LayoutSpec::withSize(LayoutKind::Cube, 128, Convention::GL, CubeArrangement::VCross),
+         LayoutSpec::withSize(LayoutKind::Cube, 16, Convention::GL, CubeArrangement::Grid3x2)},
+        {LayoutSpec::withSize(LayoutKind::Angular, 400),
+         LayoutSpec::withSize(LayoutKind::Cube, 16)},
+        {LayoutSpec::withSize(LayoutKind::LatLong, 256, Convention::OpenEXR),
+         LayoutSpec::withSize(LayoutKind::MirrorBall, 48)},
+        {LayoutSpec::withSize(LayoutKind::MirrorBall, 400),
+         LayoutSpec::withSize(LayoutKind::Paraboloid, 24)},
+        {LayoutSpec::withSize(LayoutKind::Octahedral, 256),
+         LayoutSpec::withSize(LayoutKind::Cube, 16, Convention::OpenEXR, CubeArrangement::OpenEXR)},
+        {LayoutSpec::withSize(LayoutKind::LatLong, 256),
+         LayoutSpec::withSize(LayoutKind::EqualAreaOctahedral, 48)},
+    };
+    for (const Pair& pr : pairs) {
+        auto from = makeLayout(pr.from), to = makeLayout(pr.to);
+        const Image src = noise(*from, 7);
+        const ResampleResult r = resample(src, *from, *to);
+        const Image b1 = bruteForceBox(src, *from, *to, 48),
+                    b2 = bruteForceBox(src, *from, *to, 96);
+        const double eExact = relRmse(r.image, b2, *to), eBrute = relRmse(b1, b2, *to);
+        std::printf("[exact] %-34s -> %-34s vs brute force 96: %.2e (brute 48: %.2e), flux %.1e\n",
+                    pr.from.describe().c_str(), pr.to.describe().c_str(), eExact, eBrute,
+                    r.relativeFluxDifference);
+        EXPECT_LT(eExact, 0.6 * eBrute + 1e-6) << pr.from.describe() << " -> " << pr.to.describe();
+        EXPECT_LT(r.relativeFluxDifference, 1e-6);
     }
 }

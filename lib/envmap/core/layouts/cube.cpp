@@ -1,12 +1,11 @@
 // Cube-map layout: six faces in one image, in any of the arrangements of envmap/layout.h.
 #include <envmap/core/error.h>
+#include <envmap/core/layouts/factories.h>
+#include <envmap/core/solid_angle.h>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
-
-#include <envmap/core/solid_angle.h>
-#include <envmap/core/layouts/factories.h>
 
 namespace envmap::detail {
 namespace {
@@ -169,8 +168,32 @@ class Cube final : public Layout {
         return cellFace_[cy * arr_.cellsX + cx] >= 0;
     }
 
+    bool chartRect(int f, double* x0, double* y0, double* x1, double* y1) const override {
+        if (f < 0 || f > 5) return false;
+        const Cell& c = arr_.faces[f];
+        *x0 = c.cx * n_ + off_, *y0 = c.cy * n_ + off_;
+        *x1 = (c.cx + 1) * n_ - off_, *y1 = (c.cy + 1) * n_ - off_;
+        return true;
+    }
+
   protected:
     double toFace(double f) const { return 2.0 * (f - off_) / sn_ - 1.0; }
+
+    // Gnomonic projection onto face f's plane, continued beyond the face: straight lines
+    // there are great circles, so a polygon split at a face edge splits alike in both
+    // faces. Directions within about 84 degrees of the face's axis only.
+    bool localExtendedPosition(Vec3 d, int f, Vec2* p) const override {
+        if (f < 0 || f > 5) return false;
+        const FaceAxes& a = axes_[f];
+        const double ma = a.maSign * d[a.ma];
+        if (!(ma > 0.1 * length(d))) return false;
+        const double sc = a.scSign * d[a.sc] / ma, tc = a.tcSign * d[a.tc] / ma;
+        double fx = 0.5 * (sc + 1.0) * sn_ + off_, fy = 0.5 * (tc + 1.0) * sn_ + off_;
+        const Cell& c = arr_.faces[f];
+        if (c.rot180) fx = n_ - fx, fy = n_ - fy;
+        *p = {c.cx * n_ + fx, c.cy * n_ + fy};
+        return true;
+    }
 
     // In-face coordinates (sc, tc) of p relative to face f's cell (beyond [-1,1] outside it).
     void faceCoords(Vec2 p, int f, double* sc, double* tc) const {
@@ -227,8 +250,10 @@ class Cube final : public Layout {
         // Keep the position inside its own face's cell (a direction on an edge must not
         // land on the neighbouring cell's first column).
         const double x0 = c.cx * n_, y0 = c.cy * n_;
-        return {std::min(x0 + fx, std::nextafter(x0 + n_, 0.0)),
-                std::min(y0 + fy, std::nextafter(y0 + n_, 0.0))};
+        double x = x0 + fx, y = y0 + fy;
+        if (x >= x0 + n_) x = std::nextafter(x0 + n_, 0.0);
+        if (y >= y0 + n_) y = std::nextafter(y0 + n_, 0.0);
+        return {x, y};
     }
     bool localDirectionAndJacobian(Vec2 p, Vec3* d, Jacobian* j) const override {
         const int f = chart(p);
