@@ -568,6 +568,14 @@ class ExactArea {
         double weight;
     };
 
+    // A source grid point: its direction and output position, and the output texel holding
+    // that position (-1 outside the image).
+    struct Vertex {
+        Vec3 d;
+        Vec2 p;
+        long long cell = -1;
+    };
+
     ExactArea(const Image& src, const Layout& from, const Layout& to, int threads,
               const std::vector<double>& maxAbs)
         : src_(src), from_(from), to_(to), nc_(src.channels), ow_(to.width()), oh_(to.height()) {
@@ -578,6 +586,7 @@ class ExactArea {
         // marks texels partly outside the valid region, evaluated exactly per piece.
         const size_t n = static_cast<size_t>(ow_) * oh_;
         rho_.assign(n, 0.0f), gx_.assign(n, 0.0f), gy_.assign(n, 0.0f);
+        chartOf_.resize(n);
         std::vector<double> rowMax(oh_, 0.0);
         parallelFor(oh_, threads, [&](int j) {
             std::vector<double> om(ow_);
@@ -585,7 +594,9 @@ class ExactArea {
             rowMax[j] = *std::max_element(om.begin(), om.end());
             for (int i = 0; i < ow_; ++i) {
                 const size_t k = static_cast<size_t>(j) * ow_ + i;
+                chartOf_[k] = -1;
                 if (!(om[i] > 0)) continue;
+                chartOf_[k] = static_cast<signed char>(to_.chart({i + 0.5, j + 0.5}));
                 if (to_.texelPartial(i, j)) {
                     rho_[k] = std::numeric_limits<float>::quiet_NaN();
                     continue;
@@ -649,30 +660,37 @@ class ExactArea {
                 if (!(om[i] > 0)) continue;
                 const float* v = src_.at(i, j);
                 const bool partial = maybePartial_ && from_.texelPartial(i, j);
-                // Corners in order (i, j), (i+1, j), (i+1, j+1), (i, j+1); a right-hand
-                // corner on a chart boundary is recomputed with this texel's chart.
-                Vertex c[4] = {top[i], top[i + 1], bottom[i + 1], bottom[i]};
-                if (i + 1 < w && charts[i + 1] != charts[i]) {
-                    c[1] = vertex({double(i + 1), double(j)}, charts[i]);
-                    c[2] = vertex({double(i + 1), double(j + 1)}, charts[i]);
-                }
-                if (!partial && c[0].cell >= 0 && c[0].cell == c[1].cell &&
-                    c[0].cell == c[2].cell && c[0].cell == c[3].cell) {
-                    if (c[0].cell != runCell) {
+                const bool chartEdge = i + 1 < w && charts[i + 1] != charts[i];
+                const long long cell = top[i].cell;
+                if (!partial && !chartEdge && cell >= 0 && cell == top[i + 1].cell &&
+                    cell == bottom[i + 1].cell && cell == bottom[i].cell) {
+                    if (cell != runCell) {
                         flush();
-                        runCell = c[0].cell;
+                        runCell = cell;
                         std::fill(run.begin(), run.end(), 0.0);
                     }
                     for (int k = 0; k < nc_; ++k) run[k] += double(v[k]) * om[i];
                     continue;
+                }
+                Vertex centre;
+                if (separable_)
+                    centre = vertexAt(rowMid_[j].x * eastMid_[i] + rowMid_[j].y * north_);
+                if (!partial && !chartEdge &&
+                    splitByOneLine(top[i], top[i + 1], bottom[i + 1], bottom[i],
+                                   separable_ ? &centre : nullptr, v, om[i], add))
+                    continue;
+                // Corners in order (i, j), (i+1, j), (i+1, j+1), (i, j+1); a right-hand
+                // corner on a chart boundary is recomputed with this texel's chart.
+                Vertex c[4] = {top[i], top[i + 1], bottom[i + 1], bottom[i]};
+                if (chartEdge) {
+                    c[1] = vertex({double(i + 1), double(j)}, charts[i]);
+                    c[2] = vertex({double(i + 1), double(j + 1)}, charts[i]);
                 }
                 pieces.clear();
                 const Vec2 s0{double(i), double(j)};
                 if (partial) {
                     splitPartial(s0, charts[i], pieces);
                 } else if (separable_) {
-                    const Vertex centre =
-                        vertexAt(rowMid_[j].x * eastMid_[i] + rowMid_[j].y * north_);
                     distribute(s0, 1.0, charts[i], c, 1.0, 0, pieces, &centre);
                 } else {
                     distribute(s0, 1.0, charts[i], c, 1.0, 0, pieces);
@@ -686,6 +704,64 @@ class ExactArea {
             }
             flush();
         }
+    }
+
+    // The common case of the slow path, done directly: a straight quadrilateral (under
+    // 1/16 pixel, or its centre within kMaxBow of its corners' mean; see distribute) whose
+    // corners lie in two neighbouring texels of one chart, both wholly valid, split by the
+    // one grid line between them. False for anything else.
+    template <typename Add>
+    bool splitByOneLine(const Vertex& a, const Vertex& b, const Vertex& c, const Vertex& d,
+                        const Vertex* centre, const float* v, double omega,
+                        const Add& add) const {
+        const Vertex* q[4] = {&a, &b, &c, &d};
+        long long lo = a.cell, hi = a.cell;
+        for (const Vertex* x : q) {
+            if (x->cell < 0) return false;
+            lo = std::min(lo, x->cell), hi = std::max(hi, x->cell);
+        }
+        for (const Vertex* x : q)
+            if (x->cell != lo && x->cell != hi) return false;
+        const int li = static_cast<int>(lo % ow_), lj = static_cast<int>(lo / ow_);
+        const int hiI = static_cast<int>(hi % ow_), hj = static_cast<int>(hi / ow_);
+        const int axis = hj == lj && hiI == li + 1 ? 0 : hiI == li && hj == lj + 1 ? 1 : -1;
+        if (axis < 0 || chartOf_[lo] != chartOf_[hi] || chartOf_[lo] < 0) return false;
+        if (std::isnan(rho_[lo]) || std::isnan(rho_[hi])) return false;
+        const Vertex* x0 = q[0];
+        double xmin = x0->p.x, xmax = xmin, ymin = x0->p.y, ymax = ymin;
+        Polygon poly;
+        poly.n = 4;
+        for (int k = 0; k < 4; ++k) {
+            poly.v[k] = {q[k]->p.x, q[k]->p.y};
+            xmin = std::min(xmin, q[k]->p.x), xmax = std::max(xmax, q[k]->p.x);
+            ymin = std::min(ymin, q[k]->p.y), ymax = std::max(ymax, q[k]->p.y);
+        }
+        if (xmax - xmin > 0.0625 || ymax - ymin > 0.0625) {
+            if (!centre || xmax - xmin > kMaxQuadExtent || ymax - ymin > kMaxQuadExtent)
+                return false;
+            const double mx = 0.25 * (a.p.x + b.p.x + c.p.x + d.p.x);
+            const double my = 0.25 * (a.p.y + b.p.y + c.p.y + d.p.y);
+            if (std::hypot(mx - centre->p.x, my - centre->p.y) > kMaxBow) return false;
+        }
+        Polygon below;
+        clipAxis(poly, axis, axis == 0 ? double(hiI) : double(hj), true, &below);
+        Vec2 mAll, mLo{};
+        const double all = polygonArea(poly, &mAll);
+        const double aLo = below.n >= 3 ? polygonArea(below, &mLo) : 0.0, aHi = all - aLo;
+        if (!(all > 0)) return false;
+        const Vec2 mHi = aHi > 0 ? Vec2{(all * mAll.x - aLo * mLo.x) / aHi,
+                                        (all * mAll.y - aLo * mLo.y) / aHi}
+                                 : mAll;
+        const double wLo = aLo * density(li, lj, 0, mLo), wHi = aHi * density(hiI, hj, 0, mHi);
+        if (!(wLo >= 0 && wHi >= 0 && wLo + wHi > 0)) return false;
+        double share[16];
+        if (nc_ > 16) return false;
+        const double fLo = omega * wLo / (wLo + wHi), fHi = omega * wHi / (wLo + wHi);
+        for (int k = 0; k < nc_; ++k) share[k] = double(v[k]) * fLo;
+        add(static_cast<size_t>(lo), share);
+        for (int k = 0; k < nc_; ++k) share[k] = double(v[k]) * fHi;
+        add(static_cast<size_t>(hi), share);
+        return true;
     }
 
     // Fixed-point sums of value x solid angle: every addition exact, so the result does
@@ -714,13 +790,6 @@ class ExactArea {
     }
 
   private:
-    // A source grid point: its direction and output position, and the output texel holding
-    // that position (-1 outside the image).
-    struct Vertex {
-        Vec3 d;
-        Vec2 p;
-        long long cell = -1;
-    };
 
     Vertex vertexAt(Vec3 d) const {
         Vertex v;
@@ -1043,6 +1112,7 @@ class ExactArea {
     const int nc_, ow_, oh_;
     std::vector<double> scale_;
     std::vector<float> rho_, gx_, gy_;
+    std::vector<signed char> chartOf_;  // chart of each output texel, -1 outside
     bool periodicX_ = false, hasRects_ = false, separable_ = false;
     bool multiChart_ = false, maybePartial_ = false;  // of the source
     bool outMultiChart_ = false;
@@ -1063,7 +1133,7 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
     // Per output texel: the fixed-point sums (8 bytes per value per thread) and the
     // density model (3 floats, shared).
     const size_t outTexels = static_cast<size_t>(to.width()) * to.height();
-    const size_t shared = 3 * sizeof(float) * outTexels;
+    const size_t shared = (3 * sizeof(float) + 1) * outTexels;
     const int maxThreads =
         budget > shared
             ? static_cast<int>(std::min<size_t>(threads, (budget - shared) / (8 * outValues)))
@@ -1071,21 +1141,24 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
     if (maxThreads < 1) return false;
     const int nc = src.channels;
     // Largest |value| per channel (the fixed-point scale); any NaN or infinity declines.
-    std::vector<std::vector<double>> rowMax(src.height, std::vector<double>(nc, 0.0));
+    std::vector<float> rowMax(static_cast<size_t>(src.height) * nc, 0.0f);
     std::atomic<bool> finite{true};
     parallelFor(src.height, threads, [&](int j) {
         const float* row = src.at(0, j);
-        for (int i = 0; i < src.width; ++i)
+        float* m = rowMax.data() + static_cast<size_t>(j) * nc;
+        bool ok = true;
+        for (int i = 0; i < src.width; ++i, row += nc)
             for (int c = 0; c < nc; ++c) {
-                const float v = row[i * nc + c];
-                if (!std::isfinite(v)) finite = false;
-                rowMax[j][c] = std::max(rowMax[j][c], double(std::abs(v)));
+                const float a = std::abs(row[c]);
+                ok &= a <= std::numeric_limits<float>::max();  // false for NaN and infinity
+                m[c] = std::max(m[c], a);
             }
+        if (!ok) finite = false;
     });
     if (!finite) return false;
     std::vector<double> maxAbs(nc, 0.0);
-    for (const auto& r : rowMax)
-        for (int c = 0; c < nc; ++c) maxAbs[c] = std::max(maxAbs[c], r[c]);
+    for (size_t k = 0; k < rowMax.size(); ++k)
+        maxAbs[k % nc] = std::max(maxAbs[k % nc], double(rowMax[k]));
 
     const ExactArea ea(src, from, to, threads, maxAbs);
     std::atomic<int> rowsDone{0};
