@@ -712,8 +712,7 @@ class ExactArea {
     // one grid line between them. False for anything else.
     template <typename Add>
     bool splitByOneLine(const Vertex& a, const Vertex& b, const Vertex& c, const Vertex& d,
-                        const Vertex* centre, const float* v, double omega,
-                        const Add& add) const {
+                        const Vertex* centre, const float* v, double omega, const Add& add) const {
         const Vertex* q[4] = {&a, &b, &c, &d};
         long long lo = a.cell, hi = a.cell;
         for (const Vertex* x : q) {
@@ -749,9 +748,9 @@ class ExactArea {
         const double all = polygonArea(poly, &mAll);
         const double aLo = below.n >= 3 ? polygonArea(below, &mLo) : 0.0, aHi = all - aLo;
         if (!(all > 0)) return false;
-        const Vec2 mHi = aHi > 0 ? Vec2{(all * mAll.x - aLo * mLo.x) / aHi,
-                                        (all * mAll.y - aLo * mLo.y) / aHi}
-                                 : mAll;
+        const Vec2 mHi =
+            aHi > 0 ? Vec2{(all * mAll.x - aLo * mLo.x) / aHi, (all * mAll.y - aLo * mLo.y) / aHi}
+                    : mAll;
         const double wLo = aLo * density(li, lj, 0, mLo), wHi = aHi * density(hiI, hj, 0, mHi);
         if (!(wLo >= 0 && wHi >= 0 && wLo + wHi > 0)) return false;
         double share[16];
@@ -790,7 +789,6 @@ class ExactArea {
     }
 
   private:
-
     Vertex vertexAt(Vec3 d) const {
         Vertex v;
         v.d = d;
@@ -1140,25 +1138,30 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
             : 0;
     if (maxThreads < 1) return false;
     const int nc = src.channels;
-    // Largest |value| per channel (the fixed-point scale); any NaN or infinity declines.
+    // One pass over the source: its flux (summed as computeFlux does: per row in double,
+    // rows in order) and its largest |value| per channel (the fixed-point scale); any NaN
+    // or infinity declines.
     std::vector<float> rowMax(static_cast<size_t>(src.height) * nc, 0.0f);
+    std::vector<double> rowSums(static_cast<size_t>(src.height) * nc, 0.0);
     std::atomic<bool> finite{true};
     parallelFor(src.height, threads, [&](int j) {
+        std::vector<double> om(src.width);
+        from.rowSolidAngles(j, om.data());
         const float* row = src.at(0, j);
+        size_t bad = 0;
+        rowFlux(row, om.data(), src.width, nc, rowSums.data() + static_cast<size_t>(j) * nc, &bad);
         float* m = rowMax.data() + static_cast<size_t>(j) * nc;
-        bool ok = true;
         for (int i = 0; i < src.width; ++i, row += nc)
-            for (int c = 0; c < nc; ++c) {
-                const float a = std::abs(row[c]);
-                ok &= a <= std::numeric_limits<float>::max();  // false for NaN and infinity
-                m[c] = std::max(m[c], a);
-            }
-        if (!ok) finite = false;
+            for (int c = 0; c < nc; ++c) m[c] = std::max(m[c], std::abs(row[c]));
+        if (bad) finite = false;
     });
     if (!finite) return false;
     std::vector<double> maxAbs(nc, 0.0);
     for (size_t k = 0; k < rowMax.size(); ++k)
         maxAbs[k % nc] = std::max(maxAbs[k % nc], double(rowMax[k]));
+    res->fluxIn.assign(nc, 0.0);
+    for (int j = 0; j < src.height; ++j)
+        for (int c = 0; c < nc; ++c) res->fluxIn[c] += rowSums[static_cast<size_t>(j) * nc + c];
 
     const ExactArea ea(src, from, to, threads, maxAbs);
     std::atomic<int> rowsDone{0};
@@ -1199,7 +1202,6 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
     const int nc = src.channels;
     ResampleResult res;
     if (opt.filter == Filter::Area && exactArea(src, from, to, threads, opt, &res)) {
-        res.fluxIn = computeFlux(src, from, threads);
         res.fluxOut = computeFlux(res.image, to, threads);
         res.relativeFluxDifference = relativeFluxDifference(res.fluxIn, res.fluxOut);
         return res;

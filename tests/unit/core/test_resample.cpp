@@ -2,6 +2,7 @@
 // layouts; aliasing, seams, determinism, HDR range and channels.
 #include <envmap/analysis/environment.h>
 #include <envmap/core/flux.h>
+#include <envmap/core/parallel.h>
 #include <envmap/core/resample.h>
 #include <gtest/gtest.h>
 
@@ -177,28 +178,38 @@ namespace {
 // sample points per output texel, each weighted by the output's area element and reading
 // the source texel holding its direction. It converges to the exact area filter's answer
 // as s grows (for texels resolved by the samples), which is what the tests check.
-Image bruteForceBox(const Image& src, const Layout& from, const Layout& to, int s) {
+// Texels where a sample reads more than `brightAbove` are integrated again with sBright
+// points per side (a small bright source needs many more samples to converge).
+Image bruteForceBox(const Image& src, const Layout& from, const Layout& to, int s, int sBright = 0,
+                    float brightAbove = HUGE_VALF) {
     Image out(to.width(), to.height(), src.channels);
-    for (int j = 0; j < to.height(); ++j)
+    parallelFor(to.height(), 0, [&](int j) {
+        std::vector<double> sum(src.channels);
         for (int i = 0; i < to.width(); ++i) {
             if (!(to.texelSolidAngle(i, j) > 0)) continue;
-            std::vector<double> sum(src.channels, 0.0);
-            double wsum = 0;
             const int ch = to.chart({i + 0.5, j + 0.5});
-            for (int b = 0; b < s; ++b)
-                for (int a = 0; a < s; ++a) {
-                    Vec3 d;
-                    const double w = to.tap({i + (a + 0.5) / s, j + (b + 0.5) / s}, ch, &d);
-                    if (!(w > 0)) continue;
-                    const Vec2 p = from.position(d);
-                    const int si = std::clamp(int(p.x), 0, from.width() - 1);
-                    const int sj = std::clamp(int(p.y), 0, from.height() - 1);
-                    for (int c = 0; c < src.channels; ++c) sum[c] += w * src.at(si, sj)[c];
-                    wsum += w;
-                }
-            if (wsum > 0)
-                for (int c = 0; c < src.channels; ++c) out.at(i, j)[c] = float(sum[c] / wsum);
+            bool bright = false;
+            for (int n : {s, sBright}) {
+                if (n == sBright && !bright) break;
+                std::fill(sum.begin(), sum.end(), 0.0);
+                double wsum = 0;
+                for (int b = 0; b < n; ++b)
+                    for (int a = 0; a < n; ++a) {
+                        Vec3 d;
+                        const double w = to.tap({i + (a + 0.5) / n, j + (b + 0.5) / n}, ch, &d);
+                        if (!(w > 0)) continue;
+                        const Vec2 p = from.position(d);
+                        const float* v = src.at(std::clamp(int(p.x), 0, from.width() - 1),
+                                                std::clamp(int(p.y), 0, from.height() - 1));
+                        for (int c = 0; c < src.channels; ++c) sum[c] += w * v[c];
+                        bright = bright || v[0] > brightAbove;
+                        wsum += w;
+                    }
+                if (wsum > 0)
+                    for (int c = 0; c < src.channels; ++c) out.at(i, j)[c] = float(sum[c] / wsum);
+            }
         }
+    });
     return out;
 }
 
@@ -395,5 +406,120 @@ TEST(ExactArea, ConvergesToABruteForceIntegralOfTheSourceTexels) {
                     r.relativeFluxDifference);
         EXPECT_LT(eExact, 0.6 * eBrute + 1e-6) << pr.from.describe() << " -> " << pr.to.describe();
         EXPECT_LT(r.relativeFluxDifference, 1e-6);
+    }
+}
+
+TEST(ExactArea, ConservesFluxForEveryPairOfLayouts) {
+    // Every pair of the layout variants above, the source at 8x the output's resolution: the
+    // flux to 1e-7 (it is a partition of the sphere; 1.1e-8 measured). A constant channel
+    // shows how exactly the overlaps are placed: dividing by each output texel's exact solid
+    // angle, a constant comes back to within the overlaps' error (measured: 5e-6 for
+    // lat-long -> cube, up to 1.4e-3 for a mirror-ball output and 1.7e-3 for mirror ball ->
+    // octahedral, at the singular rims and folds that the last sub-texel level resolves).
+    std::vector<LayoutSpec> sources;
+    for (const LayoutSpec& s : comparableSpecs())
+        sources.push_back(LayoutSpec::withSize(s.kind, 8 * s.size(), s.convention, s.arrangement));
+    Environment rough;  // two rough channels, a soft one and a constant
+    rough.channels = 4;
+    rough.smooth = [](Vec3 d, float* o) {
+        const double n = std::sin(40 * d.x) * std::sin(37 * d.y + 1) * std::sin(43 * d.z + 2);
+        o[0] = float(1 + 0.9 * n), o[1] = float(std::exp(8 * (d.y - 1))), o[2] = 0.5f, o[3] = 1;
+    };
+    double worstFlux = 0, worstConst = 0;
+    for (const LayoutSpec& ss : sources) {
+        auto from = makeLayout(ss);
+        const Image src = rasterize(rough, *from, 1);
+        for (const LayoutSpec& ds : comparableSpecs()) {
+            auto to = makeLayout(ds);
+            const ResampleResult r = resample(src, *from, *to);
+            double num = 0, den = 0;
+            std::vector<double> om(to->width());
+            for (int j = 0; j < to->height(); ++j) {
+                to->rowSolidAngles(j, om.data());
+                for (int i = 0; i < to->width(); ++i) {
+                    const double e = r.image.at(i, j)[3] - 1.0;
+                    num += om[i] * e * e, den += om[i];
+                }
+            }
+            const double e = std::sqrt(num / den);
+            EXPECT_LT(r.relativeFluxDifference, 1e-7) << ss.describe() << " -> " << ds.describe();
+            EXPECT_LT(e, 2.5e-3) << ss.describe() << " -> " << ds.describe();
+            worstFlux = std::max(worstFlux, r.relativeFluxDifference);
+            worstConst = std::max(worstConst, e);
+            if (getenv("ENVMAP_TEST_VERBOSE"))
+                std::printf("[pair] %-40s -> %-40s flux %.1e const %.1e\n", ss.describe().c_str(),
+                            ds.describe().c_str(), r.relativeFluxDifference, e);
+        }
+    }
+    std::printf("[exact] 8x, every pair: worst flux difference %.1e, constant rel. RMSE %.1e\n",
+                worstFlux, worstConst);
+}
+
+namespace {
+// Analytic environments for the floor tests, pointwise so that rasterize's quadrature
+// gives their exact texel averages to its sampling accuracy.
+Environment brightDisc() {  // a 1.5-degree disc of radiance 3000 over a soft gradient
+    Environment e;
+    const Vec3 c = normalize({0.31, 0.42, 0.85});
+    const double cosR = std::cos(1.5 * kPi / 180);
+    e.smooth = [=](Vec3 d, float* o) {
+        const float base = float(0.5 + 0.3 * d.y);
+        const float sun = dot(d, c) > cosR ? 3000.0f : 0.0f;
+        o[0] = base + sun, o[1] = base + 0.8f * sun, o[2] = base + 0.6f * sun;
+    };
+    return e;
+}
+Environment thinBand() {  // a 0.8-degree band of radiance 40 along a tilted great circle
+    Environment e;
+    const Vec3 n = normalize({0.2, 1, 0.3});
+    const double half = std::sin(0.4 * kPi / 180);
+    e.smooth = [=](Vec3 d, float* o) {
+        const float band = std::abs(dot(d, n)) < half ? 40.0f : 0.0f;
+        o[0] = 1 + band, o[1] = 1 + 0.5f * band, o[2] = 1;
+    };
+    return e;
+}
+}  // namespace
+
+TEST(ExactArea, ReachesTheFloorOfAnExactIntegralAtEveryMinification) {
+    // Against exact texel averages of each environment (32 x 32 points per output texel),
+    // the area filter's error must be that of an exact integral of the same source: the
+    // floor, here the brute force of ConvergesToABruteForceIntegralOfTheSourceTexels at 4
+    // points per source texel side, and 384 per output texel side where the source is
+    // bright (the disc and band converge slowly). The mip-map filter's error is printed
+    // beside it.
+    struct Ratio {
+        int sourceHeight, faceSize;
+        const char* name;
+    };
+    // (lat-long height, cube face): source texels of 0.18, 0.35, 0.70 degrees, output
+    // texels of 5.6 and 2.8 degrees at a face's centre.
+    const Ratio ratios[] = {{1024, 16, "32x"}, {512, 32, "8x"}, {256, 32, "4x"}};
+    const std::pair<const char*, Environment> envs[] = {
+        {"disc", brightDisc()}, {"band", thinBand()}, {"lobes", vmfEnv()}};
+    for (const Ratio& rt : ratios) {
+        auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, rt.sourceHeight));
+        auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, rt.faceSize, Convention::GL,
+                                                  CubeArrangement::HCross));
+        const int samples = 4 * rt.sourceHeight / (2 * rt.faceSize) * 2;
+        for (const auto& [name, env] : envs) {
+            // (Both integrals read the same source; its own quadrature, 4 x 4 points per
+            // texel, only sets how close the floor is to the truth.)
+            const Image src = rasterize(env, *from, 4), ref = rasterize(env, *to, 32);
+            ResampleOptions fast;
+            fast.filter = Filter::Fast;
+            const ResampleResult area = resample(src, *from, *to);
+            const double eArea = relRmse(area.image, ref, *to);
+            const double eFloor =
+                relRmse(bruteForceBox(src, *from, *to, samples, 384, 5.0f), ref, *to);
+            const double eFast = relRmse(resample(src, *from, *to, fast).image, ref, *to);
+            std::printf(
+                "[floor] %-4s %-5s floor %.3e  area %.3e (%.3fx)  fast %.3e (%.2fx)  "
+                "flux %.1e\n",
+                rt.name, name, eFloor, eArea, eArea / eFloor, eFast, eFast / eFloor,
+                area.relativeFluxDifference);
+            EXPECT_LT(eArea, 1.02 * eFloor) << rt.name << " " << name;
+            EXPECT_LT(area.relativeFluxDifference, 1e-6) << rt.name << " " << name;
+        }
     }
 }
