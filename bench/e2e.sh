@@ -47,6 +47,24 @@ measure "envmap prefilter 4096x2048 -> 256 cube chain KTX2 + --sh" "$envmap" pre
 measure "envmap irradiance 4096x2048 (9 SH, full resolution)" "$envmap" irradiance "$work/ll4096.exr" --json "$work/out_sh.json"
 measure "envmap to-cube 4096x2048 -> 256 KTX2 with mips" "$envmap" to-cube "$work/ll4096.exr" "$work/out.ktx2" --size 256
 
+# The exact area filter when minifying (16x), against the mip-map filter.
+measure "envmap to-cube 4096x2048 -> 256 faces (exact area, 16x)" "$envmap" to-cube "$work/ll4096.exr" "$work/out_{face}.exr" --size 256 --arrangement faces --format float
+measure "envmap to-cube 4096x2048 -> 256 faces --filter fast" "$envmap" to-cube "$work/ll4096.exr" "$work/out_{face}.exr" --size 256 --arrangement faces --format float --filter fast
+
+# Extreme minification (issue 15's target: at most the read plus 50%): a 16384x8192 float
+# lat-long (1.6 GB of pixels, 455 MB of zip EXR) to a 256-px cube. Slow to set up (the
+# input is generated, 25 s), so only with ENVMAP_BENCH_16K=1. Prints envmap's own split.
+if [[ "${ENVMAP_BENCH_16K:-0}" == 1 ]]; then
+    "$envmap" generate "$work/ll16k.exr" --layout latlong --size 8192 --format float --supersample 1 --compression zip >/dev/null
+    for filter in area fast; do
+        for _ in $(seq $runs); do
+            /usr/bin/time -f "%e s %M KB" "$envmap" to-cube "$work/ll16k.exr" "$work/out16.exr" --size 256 --filter "$filter" --force -v 2>&1 |
+                sed -n "s/^ *\(read .*\)/16384x8192 -> 256 cube, $filter: \1/p; s/^\([0-9.]* s [0-9]* KB\)$/  whole process \1/p"
+        done
+    done
+    rm -f "$work/ll16k.exr"
+fi
+
 if command -v ffmpeg >/dev/null; then
     # ffmpeg reads the same EXR; v360 clamps HDR to its pixel format's range.
     measure "ffmpeg v360 e -> c6x1 (1024 faces)" ffmpeg -v error -y -i "$work/ll4096.exr" -vf "v360=e:c6x1:w=6144:h=1024" "$work/out.exr"

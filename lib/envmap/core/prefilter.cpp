@@ -340,7 +340,11 @@ std::vector<Image> prefilterGGX(Image src, const Layout& from, const LayoutSpec&
     if (o.samples < 1) throw Error(ErrorKind::Usage, "samples per texel must be at least 1");
     const std::vector<LayoutSpec> specs = prefilterLevels(level0, o.levels);
     const int levels = static_cast<int>(specs.size());
+    // The mip-map area filter for level 0 and the work cube: the exact one costs 3-4x as
+    // much at these ratios (0.3 s of the 1.5 s budget for a 4096x2048 source), and every
+    // level above 0 blurs over many texels anyway; the sun's texels are placed exactly.
     ResampleOptions ro;
+    ro.filter = Filter::Fast;
     ro.threads = o.threads;
     auto layout0 = makeLayout(specs[0]);
     std::vector<Image> out(1);

@@ -643,12 +643,13 @@ class ExactArea {
             from_.rowSolidAngles(j, om.data());
             if (multiChart_)
                 for (int i = 0; i < w; ++i) charts[i] = from_.chart({i + 0.5, j + 0.5});
-            if (haveBottom && charts == prevCharts)
+            if (haveBottom && (!multiChart_ || charts == prevCharts))
                 std::swap(top, bottom);
             else
                 vertexLine(j, charts, top.data());
             vertexLine(j + 1, charts, bottom.data());
-            haveBottom = true, prevCharts = charts;
+            haveBottom = true;
+            if (multiChart_) prevCharts = charts;
             // Consecutive texels wholly inside one output texel are summed first (in
             // double, in texel order) and added once.
             long long runCell = -1;

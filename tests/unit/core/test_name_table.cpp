@@ -31,7 +31,7 @@ TEST(NameTable, EveryNameParsesBackToItself) {
     expectRoundTrip(layoutNames(), parseLayoutName, layoutName, 7);
     expectRoundTrip(conventionNames(), parseConvention, conventionName, 8);
     expectRoundTrip(arrangementNames(), parseArrangement, arrangementName, 6);
-    expectRoundTrip(filterNames(), parseFilter, filterName, 4);
+    expectRoundTrip(filterNames(), parseFilter, filterName, 5);
     expectRoundTrip(toneMapNames(), parseToneMap, toneMapName, 4);
     expectRoundTrip(pixelTypeNames(), parsePixelType, pixelTypeName, 5);
     expectRoundTrip(nanPolicyNames(), parseNanPolicy, nanPolicyName, 3);

@@ -92,7 +92,9 @@ TEST(Prefilter, LevelsMatchTheBruteForceGgxAverage) {
     // points per texel) than the plain area filter, which spreads the sun over its kernel.
     {
         auto L0 = makeLayout(specs[0]);
-        const Image plain = resample(src, *from, *L0).image;
+        ResampleOptions mipmap;  // what prefilter's level 0 is built on
+        mipmap.filter = Filter::Fast;
+        const Image plain = resample(src, *from, *L0, mipmap).image;
         const Image exact = rasterize(skyWithSun(2.0, 400), *L0, 8);
         const auto relRmse = [&](const Image& a) {
             double se = 0, sr = 0;

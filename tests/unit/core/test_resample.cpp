@@ -523,3 +523,21 @@ TEST(ExactArea, ReachesTheFloorOfAnExactIntegralAtEveryMinification) {
         }
     }
 }
+
+TEST(ExactArea, MagnificationStaysSmooth) {
+    // Magnifying, the area filter declines to the mip-map path, whose taps read the bilinear
+    // reconstruction: on smooth lobes magnified 4x it must be no worse than bilinear point
+    // sampling (measured: equal), where the piecewise-constant source the exact filter
+    // integrates when minifying would be blocky (5.8x bilinear's error).
+    auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 64));
+    auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 128));
+    const Image src = rasterize(vmfEnv(), *from, 8), ref = rasterize(vmfEnv(), *to, 8);
+    ResampleOptions bilinear;
+    bilinear.filter = Filter::Bilinear;
+    const double eArea = relRmse(resample(src, *from, *to).image, ref, *to);
+    const double eBilinear = relRmse(resample(src, *from, *to, bilinear).image, ref, *to);
+    const double eBox = relRmse(bruteForceBox(src, *from, *to, 8), ref, *to);
+    std::printf("[magnify] 4x: area %.3e, bilinear %.3e, piecewise-constant %.3e\n", eArea,
+                eBilinear, eBox);
+    EXPECT_LE(eArea, eBilinear * 1.0001);
+}

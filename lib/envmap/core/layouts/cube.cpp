@@ -241,9 +241,10 @@ class Cube final : public Layout {
         else
             f = d.z >= 0 ? 4 : 5;
         const FaceAxes& a = axes_[f];
-        const double ma = std::abs(d[a.ma]);
-        const double sc = std::clamp(a.scSign * d[a.sc] / ma, -1.0, 1.0);
-        const double tc = std::clamp(a.tcSign * d[a.tc] / ma, -1.0, 1.0);
+        const double v[3] = {d.x, d.y, d.z};  // indexed without Vec3's branches
+        const double ma = std::abs(v[a.ma]);
+        const double sc = std::clamp(a.scSign * v[a.sc] / ma, -1.0, 1.0);
+        const double tc = std::clamp(a.tcSign * v[a.tc] / ma, -1.0, 1.0);
         double fx = 0.5 * (sc + 1.0) * sn_ + off_, fy = 0.5 * (tc + 1.0) * sn_ + off_;
         const Cell& c = arr_.faces[f];
         if (c.rot180) fx = n_ - fx, fy = n_ - fy;
