@@ -579,8 +579,6 @@ class ExactArea {
     ExactArea(const Image& src, const Layout& from, const Layout& to, int threads,
               const std::vector<double>& maxAbs)
         : src_(src), from_(from), to_(to), nc_(src.channels), ow_(to.width()), oh_(to.height()) {
-        // Lat-long rows have one solid angle (centre-sampled): kept per row; other
-        // layouts' texel solid angles are looked up (cube faces share one cached table).
         // The output's solid angle per pixel^2 at each texel centre and its slope across
         // the texel (differences a quarter texel either side), the pieces' density; NaN
         // marks texels partly outside the valid region, evaluated exactly per piece.
@@ -634,7 +632,7 @@ class ExactArea {
     template <typename Add>
     void rows(int j0, int j1, const Add& add) const {
         const int w = from_.width();
-        std::vector<double> om(w), run(nc_);
+        std::vector<double> om(w), run(nc_), share(nc_);
         std::vector<int> charts(w, 0), prevCharts;
         std::vector<Vertex> top(w + 1), bottom(w + 1);
         std::vector<Piece> pieces;
@@ -697,7 +695,6 @@ class ExactArea {
                     distribute(s0, 1.0, charts[i], c, 1.0, 0, pieces);
                 }
                 flush();
-                std::vector<double> share(nc_);
                 for (const Piece& p : pieces) {
                     for (int k = 0; k < nc_; ++k) share[k] = double(v[k]) * om[i] * p.weight;
                     add(p.cell, share.data());

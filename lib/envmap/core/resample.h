@@ -1,6 +1,12 @@
 // Filtered inverse mapping between any two layouts.
 //
-// For every output texel: its centre direction D; the footprint of the texel in the source
+// The area filter, minifying (the source has several times more texels than the output,
+// see exactArea in resample.cpp): the exact integral of the piecewise-constant source over
+// each output texel, every source texel split among the output texels by its exact overlap
+// with each, so the flux is conserved to rounding.
+//
+// Otherwise (the fast filter everywhere; the area filter at 1:1 and magnification), for
+// every output texel: its centre direction D; the footprint of the texel in the source
 // through the Jacobian of the composite map F = pinv(dD/dp_src) * dD/dp_out (source pixels
 // per output pixel); a pyramid level and an n x m sample grid chosen from F's column
 // lengths (2-4 samples per axis at the level whose texels match the footprint, anisotropy
