@@ -1119,8 +1119,8 @@ class ExactArea {
 
 // The exact area filter when it applies (see ExactArea): every source value finite, and its
 // per-thread fixed-point sums and density model taking no more memory than the pyramid the
-// mip-map path would build (a third of the source), which holds from about 2.5x
-// minification (one thread) or 3.5x (two). Otherwise false.
+// mip-map path would build (a third of the source), which holds where the source has
+// about 9x the output's pixels (one thread; 15x for two). Otherwise false.
 bool exactArea(const Image& src, const Layout& from, const Layout& to, int threads,
                const ResampleOptions& opt, ResampleResult* res) {
     const size_t inValues = src.pixels.size();
