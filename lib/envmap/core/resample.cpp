@@ -858,29 +858,22 @@ class ExactArea {
         // (A quadrilateral under 1/16 output pixel bows by less than kMaxBow wherever the
         // output map's curvature is under 2 per pixel, i.e. except within a pixel of a
         // singular point, where texels are not that small: no centre needed.)
-        if (depth == 0 && tiny(c)) {
-            if (clip(c, pieces)) {
-                double sum = 0;
-                for (size_t k = first; k < pieces.size(); ++k) sum += pieces[k].weight;
-                if (sum > 0) {
-                    for (size_t k = first; k < pieces.size(); ++k) pieces[k].weight *= share / sum;
-                    return;
-                }
+        // The quadrilateral clipped as it is, its pieces scaled to `share`; false (nothing
+        // appended) when it cannot be clipped or no piece has weight.
+        auto clipped = [&] {
+            if (!clip(c, pieces)) return false;
+            double sum = 0;
+            for (size_t k = first; k < pieces.size(); ++k) sum += pieces[k].weight;
+            if (!(sum > 0)) {
                 pieces.resize(first);
+                return false;
             }
-        }
+            for (size_t k = first; k < pieces.size(); ++k) pieces[k].weight *= share / sum;
+            return true;
+        };
+        if (depth == 0 && tiny(c) && clipped()) return;
         const Vertex m = centre ? *centre : vertex(mid, sc);
-        if (depth >= kMaxDepth || straight(c, m)) {
-            if (clip(c, pieces)) {
-                double sum = 0;
-                for (size_t k = first; k < pieces.size(); ++k) sum += pieces[k].weight;
-                if (sum > 0) {
-                    for (size_t k = first; k < pieces.size(); ++k) pieces[k].weight *= share / sum;
-                    return;
-                }
-                pieces.resize(first);
-            }
-        }
+        if ((depth >= kMaxDepth || straight(c, m)) && clipped()) return;
         if (depth >= kMaxDepth) {
             if (m.cell >= 0) pieces.push_back({static_cast<size_t>(m.cell), share});
             return;
