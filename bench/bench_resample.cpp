@@ -66,6 +66,17 @@ BENCHMARK_CAPTURE(convert, latlong4096_to_cube1024_fast, LayoutKind::LatLong, 20
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+// The exact area integral at 1:1 (--filter exact: the gather), and magnifying.
+BENCHMARK_CAPTURE(convert, latlong4096_to_cube1024_exact, LayoutKind::LatLong, 2048,
+                  LayoutKind::Cube, 1024, Filter::Exact)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(convert, cube1024_to_latlong4096_exact, LayoutKind::Cube, 1024,
+                  LayoutKind::LatLong, 2048, Filter::Exact)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 // Minification: 16x and 32x (the exact area filter's fixed-point path), exact and fast.
 BENCHMARK_CAPTURE(convert, latlong4096_to_cube256_area, LayoutKind::LatLong, 2048, LayoutKind::Cube,
                   256, Filter::Area)

@@ -6,11 +6,10 @@
 namespace envmap {
 
 namespace {
-constexpr Named<Filter> kFilters[] = {{Filter::Area, "area", {"box"}},
-                                      {Filter::Fast, "fast", {"mipmap"}},
-                                      {Filter::Gaussian, "gaussian"},
-                                      {Filter::Bilinear, "bilinear"},
-                                      {Filter::Nearest, "nearest", {"point"}}};
+constexpr Named<Filter> kFilters[] = {
+    {Filter::Area, "area", {"box"}},    {Filter::Exact, "exact", {"conservative"}},
+    {Filter::Fast, "fast", {"mipmap"}}, {Filter::Gaussian, "gaussian"},
+    {Filter::Bilinear, "bilinear"},     {Filter::Nearest, "nearest", {"point"}}};
 }  // namespace
 
 const char* filterName(Filter f) {

@@ -1,8 +1,13 @@
 // Reconstruction/integration filters of the resampler.
-//   area     (default) box over the output texel's solid angle. When minifying, the exact
-//            integral: every source texel, piecewise constant, split among the output
-//            texels by its exact overlap with each (resample.cpp, "exact area filter");
-//            otherwise the same as fast. In camera lookups (lookup.h) the same as fast;
+//   area     (default) box over the output texel's solid angle. When minifying by about
+//            9x in pixels or more, the exact integral: every source texel, piecewise
+//            constant, split among the output texels by its exact overlap with each
+//            (resample.cpp, "exact area filter"); otherwise the same as fast. In camera
+//            lookups (lookup.h) the same as fast;
+//   exact    the exact area integral at every ratio: as area when minifying that much,
+//            else each output texel's footprint clipped against the source's texels
+//            (resample.cpp, "gathering"), flux conserved to rounding. Several times
+//            slower than fast at 1:1. In camera lookups the same as fast;
 //   fast     box over the output texel's solid angle, approximately: stratified samples
 //            over the texel, each weighted by the output's solid-angle density, read from
 //            the pyramid level whose texels match the sample spacing (a mip-map filter);
@@ -19,7 +24,7 @@
 
 namespace envmap {
 
-enum class Filter { Area, Fast, Gaussian, Bilinear, Nearest };
+enum class Filter { Area, Exact, Fast, Gaussian, Bilinear, Nearest };
 
 const char* filterName(Filter f);
 std::optional<Filter> parseFilter(const std::string& name);

@@ -6,12 +6,12 @@
 namespace envmap {
 namespace {
 // A camera pixel's footprint is not a texel of any layout, so the exact area filter's
-// overlaps do not apply: both box filters take the mip-map path.
+// overlaps do not apply: the three box filters take the mip-map path.
 Filter lookupFilter(Filter f) {
-    return f == Filter::Fast ? Filter::Area : f;
+    return f == Filter::Fast || f == Filter::Exact ? Filter::Area : f;
 }
 bool usesLevels(Filter f) {
-    return f == Filter::Area || f == Filter::Fast || f == Filter::Gaussian;
+    return f == Filter::Area || f == Filter::Exact || f == Filter::Fast || f == Filter::Gaussian;
 }
 }  // namespace
 

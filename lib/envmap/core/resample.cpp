@@ -517,15 +517,20 @@ constexpr double kMaxQuadExtent = 2.0;
 // edge length, so 1e-3 keeps a 1:1 texel's shares within about 1e-3 of their overlaps.
 constexpr double kMaxBow = 1e-3;
 
-// A small polygon in output pixels (a clipped quadrilateral has at most 4 + 4 vertices
-// per clip line; 20 is room for the chart rectangle and the cell). Plain data: declared
-// uninitialized, copied by its n points only.
+// A small polygon in pixels: a texel's image with up to 16 points per edge (the gather's
+// footprints), and one more vertex per clip line (the chart rectangle, the cell). Plain
+// data: declared uninitialized, copied by its n points only.
 struct Polygon {
+    static constexpr int kMax = 80;
     struct Point {
         double x, y;
     };
     int n;
-    Point v[20];
+    Point v[kMax];
+    void copy(const Polygon& o) {
+        n = o.n;
+        std::copy(o.v, o.v + o.n, v);
+    }
 };
 
 // The part of `in` on one side of the line x = a (axis 0) or y = a (axis 1): keepBelow
@@ -536,8 +541,8 @@ void clipAxis(const Polygon& in, int axis, double a, bool keepBelow, Polygon* ou
         const Polygon::Point p = in.v[k], q = in.v[k + 1 == in.n ? 0 : k + 1];
         const double cp = axis == 0 ? p.x : p.y, cq = axis == 0 ? q.x : q.y;
         const bool pi = keepBelow ? cp <= a : cp >= a, qi = keepBelow ? cq <= a : cq >= a;
-        if (pi && n < 20) out->v[n++] = p;
-        if (pi != qi && n < 20) {
+        if (pi && n < Polygon::kMax) out->v[n++] = p;
+        if (pi != qi && n < Polygon::kMax) {
             const double t = (a - cp) / (cq - cp);
             Polygon::Point x{p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)};
             (axis == 0 ? x.x : x.y) = a;
@@ -560,6 +565,242 @@ double polygonArea(const Polygon& p, Vec2* centroid) {
     return std::abs(0.5 * a);
 }
 
+// A grid point of one layout seen in the other: its direction, its position in the grid
+// being clipped against, and the texel holding that position (-1 outside the image).
+struct Vertex {
+    Vec3 d;
+    Vec2 p;
+    long long cell = -1;
+};
+
+// The texel grid of one layout, against which the exact area filter clips the images of
+// the other layout's texels: the output's grid when scattering source texels, the source's
+// when gathering output texels. Polygons are in its pixel coordinates.
+class TexelGrid {
+  public:
+    explicit TexelGrid(const Layout& L) : L_(L), w_(L.width()), h_(L.height()) {
+        const LayoutKind k = L.spec().kind;
+        periodicX_ = k == LayoutKind::LatLong && !L.spec().edgeSampled();
+        multiChart_ = k == LayoutKind::Cube || k == LayoutKind::Paraboloid;
+        double rect[4];
+        hasRects_ = L.chartRect(0, &rect[0], &rect[1], &rect[2], &rect[3]);
+    }
+
+    const Layout& layout() const { return L_; }
+    int width() const { return w_; }
+    int height() const { return h_; }
+    bool periodicX() const { return periodicX_; }
+    bool multiChart() const { return multiChart_; }
+
+    // Direction d as a vertex of this grid (lookupPosition: 1e-4 texel at 16K).
+    Vertex vertexAt(Vec3 d) const {
+        Vertex v;
+        v.d = d;
+        v.p = L_.lookupPosition(d);
+        // Positions are never negative: truncation is floor (std::floor is a call without SSE4.1).
+        if (v.p.x >= 0 && v.p.y >= 0) {
+            const int ix = static_cast<int>(v.p.x), iy = static_cast<int>(v.p.y);
+            if (ix < w_ && iy < h_) v.cell = static_cast<long long>(iy) * w_ + ix;
+        }
+        return v;
+    }
+
+    // Clips the polygon c[0..n) (n <= 64) against the grid: emit(i, j, chart, area,
+    // centroid) for each piece, the centroid in texel (i, j)'s own coordinates (unwrapped
+    // across the lat-long seam). False, with nothing emitted, when the polygon cannot be
+    // clipped as it is: it crosses a chart edge without continued coordinates, spans more
+    // than maxExtent pixels, or winds around a lat-long pole (unless `caps`: then it is
+    // the cap between its outline and the pole's line, y = 0 or y = h).
+    // *orientation (when given) is the sign of the polygon's signed area, as clipped.
+    template <typename Emit>
+    bool clip(const Vertex* c, int n, const Emit& emit, double maxExtent = kMaxQuadExtent,
+              bool caps = false, double* orientation = nullptr) const {
+        if (n < 3) return false;
+        const int ch = multiChart_ ? L_.chart(c[0].p) : 0;
+        bool oneChart = ch >= 0;
+        for (int k = 1; k < n && multiChart_; ++k) oneChart = oneChart && L_.chart(c[k].p) == ch;
+        Polygon q;
+        q.n = n;
+        for (int k = 0; k < n; ++k) q.v[k] = {c[k].p.x, c[k].p.y};
+        if (oneChart) {
+            if (periodicX_) {
+                // Unwrapped point to point; the closing edge tells whether it winds around.
+                for (int k = 1; k < n; ++k) q.v[k].x = unwrap(q.v[k].x, q.v[k - 1].x);
+                const double winding = unwrap(q.v[0].x, q.v[n - 1].x) - q.v[0].x;
+                if (std::abs(winding) > 0.5 * w_) {
+                    if (!caps || n + 3 > Polygon::kMax) return false;
+                    double my = 0;
+                    for (int k = 0; k < n; ++k) my += q.v[k].y;
+                    const double pole = my < 0.5 * n * h_ ? 0.0 : double(h_);
+                    const double x0 = q.v[0].x;
+                    q.v[q.n++] = {x0 + winding, q.v[0].y};
+                    q.v[q.n++] = {x0 + winding, pole};
+                    q.v[q.n++] = {x0, pole};
+                    if (orientation) *orientation = signedArea(q) < 0 ? -1.0 : 1.0;
+                    clipToCells(q, ch, nullptr, emit);
+                    return true;
+                }
+            }
+            if (!small(q, maxExtent)) return false;
+            if (orientation) *orientation = signedArea(q) < 0 ? -1.0 : 1.0;
+            clipToCells(q, ch, nullptr, emit);
+            return true;
+        }
+        if (!hasRects_) return false;
+        // Each chart holding a vertex: the polygon in its continued coordinates, clipped to
+        // its rectangle (all of them checked before any is emitted).
+        int seen[8], ns = 0;
+        for (int k = 0; k < n && ns < 8; ++k) {
+            const int f = L_.chart(c[k].p);
+            if (f < 0 || std::find(seen, seen + ns, f) != seen + ns) continue;
+            seen[ns++] = f;
+        }
+        Polygon e[8];
+        double rect[8][4];
+        for (int s = 0; s < ns; ++s) {
+            e[s].n = n;
+            for (int k = 0; k < n; ++k) {
+                Vec2 p;
+                if (!L_.extendedPosition(c[k].d, seen[s], &p)) return false;
+                e[s].v[k] = {p.x, p.y};
+            }
+            double* r = rect[s];
+            if (!small(e[s], maxExtent) || !L_.chartRect(seen[s], &r[0], &r[1], &r[2], &r[3]))
+                return false;
+        }
+        if (orientation) *orientation = signedArea(e[0]) < 0 ? -1.0 : 1.0;
+        for (int s = 0; s < ns; ++s) clipToCells(e[s], seen[s], rect[s], emit);
+        return true;
+    }
+
+    static double signedArea(const Polygon& q) {
+        double a = 0;
+        for (int k = 0; k < q.n; ++k) {
+            const Polygon::Point s = q.v[k], t = q.v[k + 1 == q.n ? 0 : k + 1];
+            a += s.x * t.y - t.x * s.y;
+        }
+        return 0.5 * a;
+    }
+
+    // x shifted by a multiple of the width to lie within half a width of `near` (lat-long).
+    double unwrap(double x, double near) const {
+        if (x - near > 0.5 * w_) return x - w_;
+        if (near - x > 0.5 * w_) return x + w_;
+        return x;
+    }
+
+    // True when centre m is within kMaxBow of the corners' mean (unwrapped across the
+    // lat-long seam; a quadrilateral around a pole is not straight).
+    // Corners in another chart than the centre's are taken in its continued coordinates.
+    bool straight(const Vertex* c, const Vertex& m) const {
+        const int ch = L_.chart(m.p);
+        double sx = 0, sy = 0;
+        for (int k = 0; k < 4; ++k) {
+            Vec2 p = c[k].p;
+            if (L_.chart(p) != ch && !(hasRects_ && L_.extendedPosition(c[k].d, ch, &p)))
+                return false;
+            if (periodicX_ && p.x - m.p.x > 0.5 * w_) p.x -= w_;
+            if (periodicX_ && m.p.x - p.x > 0.5 * w_) p.x += w_;
+            sx += p.x, sy += p.y;
+        }
+        return std::hypot(0.25 * sx - m.p.x, 0.25 * sy - m.p.y) <= kMaxBow;
+    }
+
+    // All four corners within 1/16 pixel of each other.
+    static bool tiny(const Vertex* c) {
+        double x0 = c[0].p.x, x1 = x0, y0 = c[0].p.y, y1 = y0;
+        for (int k = 1; k < 4; ++k)
+            x0 = std::min(x0, c[k].p.x), x1 = std::max(x1, c[k].p.x), y0 = std::min(y0, c[k].p.y),
+            y1 = std::max(y1, c[k].p.y);
+        return x1 - x0 <= 0.0625 && y1 - y0 <= 0.0625;
+    }
+
+    static bool small(const Polygon& q, double maxExtent = kMaxQuadExtent) {
+        double x0 = q.v[0].x, x1 = x0, y0 = q.v[0].y, y1 = y0;
+        for (int k = 1; k < q.n; ++k)
+            x0 = std::min(x0, q.v[k].x), x1 = std::max(x1, q.v[k].x), y0 = std::min(y0, q.v[k].y),
+            y1 = std::max(y1, q.v[k].y);
+        return x1 - x0 <= maxExtent && y1 - y0 <= maxExtent;
+    }
+
+    // The pieces of polygon q (chart ch) in each texel, within rect {x0, y0, x1, y1} when
+    // given. Strips of columns, then cells of each strip.
+    template <typename Emit>
+    void clipToCells(const Polygon& q0, int ch, const double* rect, const Emit& emit) const {
+        Polygon buf[3];
+        Polygon* q = &buf[0];
+        if (rect) {
+            clipAxis(q0, 0, rect[0], false, &buf[1]), clipAxis(buf[1], 0, rect[2], true, &buf[0]);
+            clipAxis(buf[0], 1, rect[1], false, &buf[1]),
+                clipAxis(buf[1], 1, rect[3], true, &buf[0]);
+            if (q->n < 3) return;
+        } else {
+            q->copy(q0);
+        }
+        double xmin = q->v[0].x, xmax = xmin, ymin = q->v[0].y, ymax = ymin;
+        for (int k = 1; k < q->n; ++k)
+            xmin = std::min(xmin, q->v[k].x), xmax = std::max(xmax, q->v[k].x),
+            ymin = std::min(ymin, q->v[k].y), ymax = std::max(ymax, q->v[k].y);
+        const int ix0 = static_cast<int>(std::floor(xmin)),
+                  ix1 = static_cast<int>(std::floor(xmax));
+        const int iy0 = static_cast<int>(std::floor(ymin)),
+                  iy1 = static_cast<int>(std::floor(ymax));
+        auto piece = [&](int ix, int iy, double area, Vec2 m) {
+            if (!(area > 0) || iy < 0 || iy >= h_) return;
+            const int cx = periodicX_ ? ((ix % w_) + w_) % w_ : ix;
+            if (cx < 0 || cx >= w_) return;
+            m.x += cx - ix;  // the centroid in the texel's own coordinates
+            emit(cx, iy, ch, area, m);
+        };
+        if (ix1 - ix0 + iy1 - iy0 == 1) {
+            // One grid line through the polygon (most texels a seam of the output grid
+            // crosses): the part below it, and the rest by difference.
+            const int axis = ix1 > ix0 ? 0 : 1;
+            clipAxis(*q, axis, axis == 0 ? ix1 : iy1, true, &buf[1]);
+            Vec2 mAll, mLo{};
+            const double all = polygonArea(*q, &mAll);
+            const double lo = buf[1].n >= 3 ? polygonArea(buf[1], &mLo) : 0.0, hi = all - lo;
+            piece(ix0, iy0, lo, mLo);
+            if (hi > 1e-12 * all)
+                piece(ix1, iy1, hi,
+                      {(all * mAll.x - lo * mLo.x) / hi, (all * mAll.y - lo * mLo.y) / hi});
+            return;
+        }
+        Polygon* rest = q;
+        Polygon* spare = &buf[1];
+        for (int ix = ix0; ix <= ix1 && rest->n >= 3; ++ix) {
+            Polygon* col = rest;
+            if (ix < ix1) {
+                clipAxis(*rest, 0, ix + 1.0, true, &buf[2]);
+                clipAxis(*rest, 0, ix + 1.0, false, spare);
+                std::swap(rest, spare);
+                col = &buf[2];
+            }
+            Polygon cellBuf, rowBuf[2];
+            Polygon* colRest = col;
+            for (int iy = iy0; iy <= iy1 && colRest->n >= 3; ++iy) {
+                Polygon* cell = colRest;
+                if (iy < iy1) {
+                    Polygon* next = colRest == &rowBuf[0] ? &rowBuf[1] : &rowBuf[0];
+                    clipAxis(*colRest, 1, iy + 1.0, true, &cellBuf);
+                    clipAxis(*colRest, 1, iy + 1.0, false, next);
+                    colRest = next;
+                    cell = &cellBuf;
+                }
+                if (cell->n < 3) continue;
+                Vec2 m;
+                const double area = polygonArea(*cell, &m);
+                piece(ix, iy, area, m);
+            }
+        }
+    }
+
+  private:
+    const Layout& L_;
+    const int w_, h_;
+    bool periodicX_ = false, multiChart_ = false, hasRects_ = false;
+};
+
 class ExactArea {
   public:
     // A share of one source texel: output texel index and weight (a fraction of Omega_s).
@@ -568,17 +809,15 @@ class ExactArea {
         double weight;
     };
 
-    // A source grid point: its direction and output position, and the output texel holding
-    // that position (-1 outside the image).
-    struct Vertex {
-        Vec3 d;
-        Vec2 p;
-        long long cell = -1;
-    };
-
     ExactArea(const Image& src, const Layout& from, const Layout& to, int threads,
               const std::vector<double>& maxAbs)
-        : src_(src), from_(from), to_(to), nc_(src.channels), ow_(to.width()), oh_(to.height()) {
+        : src_(src),
+          from_(from),
+          to_(to),
+          grid_(to),
+          nc_(src.channels),
+          ow_(to.width()),
+          oh_(to.height()) {
         // The output's solid angle per pixel^2 at each texel centre and its slope across
         // the texel (differences a quarter texel either side), the pieces' density; NaN
         // marks texels partly outside the valid region, evaluated exactly per piece.
@@ -614,15 +853,10 @@ class ExactArea {
         for (int c = 0; c < nc_; ++c)
             scale_[c] =
                 maxAbs[c] > 0 && maxOmega > 0 ? std::ldexp(1.0, 60) / (maxAbs[c] * maxOmega) : 0.0;
-        periodicX_ = to_.spec().kind == LayoutKind::LatLong && !to_.spec().edgeSampled();
-        outMultiChart_ =
-            to_.spec().kind == LayoutKind::Cube || to_.spec().kind == LayoutKind::Paraboloid;
         const LayoutKind fk = from_.spec().kind;
         multiChart_ = fk == LayoutKind::Cube || fk == LayoutKind::Paraboloid;
         maybePartial_ = from_.spec().edgeSampled() || fk == LayoutKind::Angular ||
                         fk == LayoutKind::MirrorBall || fk == LayoutKind::Paraboloid;
-        double rect[4];
-        hasRects_ = to_.chartRect(0, &rect[0], &rect[1], &rect[2], &rect[3]);
         setUpSeparableSource();
     }
 
@@ -787,17 +1021,7 @@ class ExactArea {
     }
 
   private:
-    Vertex vertexAt(Vec3 d) const {
-        Vertex v;
-        v.d = d;
-        v.p = to_.lookupPosition(d);
-        // Positions are never negative: truncation is floor (std::floor is a call without SSE4.1).
-        if (v.p.x >= 0 && v.p.y >= 0) {
-            const int ix = static_cast<int>(v.p.x), iy = static_cast<int>(v.p.y);
-            if (ix < ow_ && iy < oh_) v.cell = static_cast<long long>(iy) * ow_ + ix;
-        }
-        return v;
-    }
+    Vertex vertexAt(Vec3 d) const { return grid_.vertexAt(d); }
     Vertex vertex(Vec2 s, int chart) const { return vertexAt(from_.extendedDirection(s, chart)); }
 
     // The grid points of source line y, each with the chart of the texel to its right (the
@@ -871,9 +1095,9 @@ class ExactArea {
             for (size_t k = first; k < pieces.size(); ++k) pieces[k].weight *= share / sum;
             return true;
         };
-        if (depth == 0 && tiny(c) && clipped()) return;
+        if (depth == 0 && TexelGrid::tiny(c) && clipped()) return;
         const Vertex m = centre ? *centre : vertex(mid, sc);
-        if ((depth >= kMaxDepth || straight(c, m)) && clipped()) return;
+        if ((depth >= kMaxDepth || grid_.straight(c, m)) && clipped()) return;
         if (depth >= kMaxDepth) {
             if (m.cell >= 0) pieces.push_back({static_cast<size_t>(m.cell), share});
             return;
@@ -924,164 +1148,13 @@ class ExactArea {
             }
     }
 
-    // Clips the quadrilateral of output positions c[] against the output grid, appending
-    // pieces with unnormalized weights (area x area element). False when the quadrilateral
-    // cannot be clipped as it is (it crosses a chart edge without continued coordinates,
-    // wraps around a pole, or is too large for its chords).
+    // The quadrilateral c[] of output positions clipped against the output grid: pieces
+    // with unnormalized weights (area x area element) appended; false as TexelGrid::clip.
     bool clip(const Vertex* c, std::vector<Piece>& pieces) const {
-        const int ch = outMultiChart_ ? to_.chart(c[0].p) : 0;
-        bool oneChart = ch >= 0;
-        for (int k = 1; k < 4 && outMultiChart_; ++k)
-            oneChart = oneChart && to_.chart(c[k].p) == ch;
-        Polygon q;
-        q.n = 4;
-        for (int k = 0; k < 4; ++k) q.v[k] = {c[k].p.x, c[k].p.y};
-        if (oneChart) {
-            if (periodicX_)
-                for (int k = 1; k < 4; ++k) {
-                    if (q.v[k].x - q.v[0].x > 0.5 * ow_) q.v[k].x -= ow_;
-                    if (q.v[0].x - q.v[k].x > 0.5 * ow_) q.v[k].x += ow_;
-                }
-            if (!small(q)) return false;
-            clipToCells(q, ch, nullptr, pieces);
-            return true;
-        }
-        if (!hasRects_) return false;
-        // Each chart holding a corner: the quadrilateral in its continued coordinates,
-        // clipped to its rectangle.
-        int seen[4], ns = 0;
-        for (int k = 0; k < 4; ++k) {
-            const int f = to_.chart(c[k].p);
-            if (f < 0 || std::find(seen, seen + ns, f) != seen + ns) continue;
-            seen[ns++] = f;
-        }
-        const size_t first = pieces.size();
-        for (int s = 0; s < ns; ++s) {
-            Polygon e;
-            e.n = 4;
-            for (int k = 0; k < 4; ++k) {
-                Vec2 p;
-                if (!to_.extendedPosition(c[k].d, seen[s], &p)) {
-                    pieces.resize(first);
-                    return false;
-                }
-                e.v[k] = {p.x, p.y};
-            }
-            double rect[4];
-            if (!small(e) || !to_.chartRect(seen[s], &rect[0], &rect[1], &rect[2], &rect[3])) {
-                pieces.resize(first);
-                return false;
-            }
-            clipToCells(e, seen[s], rect, pieces);
-        }
-        return true;
-    }
-
-    // True when centre m is within kMaxBow of the corners' mean (unwrapped across the
-    // lat-long seam; a quadrilateral around a pole is not straight).
-    // Corners in another chart than the centre's are taken in its continued coordinates.
-    bool straight(const Vertex* c, const Vertex& m) const {
-        const int ch = to_.chart(m.p);
-        double sx = 0, sy = 0;
-        for (int k = 0; k < 4; ++k) {
-            Vec2 p = c[k].p;
-            if (to_.chart(p) != ch && !(hasRects_ && to_.extendedPosition(c[k].d, ch, &p)))
-                return false;
-            if (periodicX_ && p.x - m.p.x > 0.5 * ow_) p.x -= ow_;
-            if (periodicX_ && m.p.x - p.x > 0.5 * ow_) p.x += ow_;
-            sx += p.x, sy += p.y;
-        }
-        return std::hypot(0.25 * sx - m.p.x, 0.25 * sy - m.p.y) <= kMaxBow;
-    }
-
-    // All four corners within 1/16 pixel of each other, in one chart.
-    static bool tiny(const Vertex* c) {
-        double x0 = c[0].p.x, x1 = x0, y0 = c[0].p.y, y1 = y0;
-        for (int k = 1; k < 4; ++k)
-            x0 = std::min(x0, c[k].p.x), x1 = std::max(x1, c[k].p.x), y0 = std::min(y0, c[k].p.y),
-            y1 = std::max(y1, c[k].p.y);
-        return x1 - x0 <= 0.0625 && y1 - y0 <= 0.0625;
-    }
-
-    static bool small(const Polygon& q) {
-        double x0 = q.v[0].x, x1 = x0, y0 = q.v[0].y, y1 = y0;
-        for (int k = 1; k < q.n; ++k)
-            x0 = std::min(x0, q.v[k].x), x1 = std::max(x1, q.v[k].x), y0 = std::min(y0, q.v[k].y),
-            y1 = std::max(y1, q.v[k].y);
-        return x1 - x0 <= kMaxQuadExtent && y1 - y0 <= kMaxQuadExtent;
-    }
-
-    // Pieces of polygon q (output positions, chart ch) in each output texel, within rect
-    // {x0, y0, x1, y1} when given. Strips of columns, then cells of each strip.
-    void clipToCells(const Polygon& q0, int ch, const double* rect,
-                     std::vector<Piece>& pieces) const {
-        Polygon buf[3];
-        Polygon* q = &buf[0];
-        if (rect) {
-            clipAxis(q0, 0, rect[0], false, &buf[1]), clipAxis(buf[1], 0, rect[2], true, &buf[0]);
-            clipAxis(buf[0], 1, rect[1], false, &buf[1]),
-                clipAxis(buf[1], 1, rect[3], true, &buf[0]);
-            if (q->n < 3) return;
-        } else {
-            *q = q0;
-        }
-        double xmin = q->v[0].x, xmax = xmin, ymin = q->v[0].y, ymax = ymin;
-        for (int k = 1; k < q->n; ++k)
-            xmin = std::min(xmin, q->v[k].x), xmax = std::max(xmax, q->v[k].x),
-            ymin = std::min(ymin, q->v[k].y), ymax = std::max(ymax, q->v[k].y);
-        const int ix0 = static_cast<int>(std::floor(xmin)),
-                  ix1 = static_cast<int>(std::floor(xmax));
-        const int iy0 = static_cast<int>(std::floor(ymin)),
-                  iy1 = static_cast<int>(std::floor(ymax));
-        auto emit = [&](int ix, int iy, double area, Vec2 m) {
-            if (!(area > 0) || iy < 0 || iy >= oh_) return;
-            const int cx = periodicX_ ? ((ix % ow_) + ow_) % ow_ : ix;
-            if (cx < 0 || cx >= ow_) return;
-            m.x += cx - ix;  // the centroid in the texel's own coordinates
-            const double rho = density(cx, iy, ch, m);
-            if (rho > 0) pieces.push_back({static_cast<size_t>(iy) * ow_ + cx, area * rho});
-        };
-        if (ix1 - ix0 + iy1 - iy0 == 1) {
-            // One grid line through the polygon (most texels a seam of the output grid
-            // crosses): the part below it, and the rest by difference.
-            const int axis = ix1 > ix0 ? 0 : 1;
-            clipAxis(*q, axis, axis == 0 ? ix1 : iy1, true, &buf[1]);
-            Vec2 mAll, mLo{};
-            const double all = polygonArea(*q, &mAll);
-            const double lo = buf[1].n >= 3 ? polygonArea(buf[1], &mLo) : 0.0, hi = all - lo;
-            emit(ix0, iy0, lo, mLo);
-            if (hi > 1e-12 * all)
-                emit(ix1, iy1, hi,
-                     {(all * mAll.x - lo * mLo.x) / hi, (all * mAll.y - lo * mLo.y) / hi});
-            return;
-        }
-        Polygon* rest = q;
-        Polygon* spare = &buf[1];
-        for (int ix = ix0; ix <= ix1 && rest->n >= 3; ++ix) {
-            Polygon* col = rest;
-            if (ix < ix1) {
-                clipAxis(*rest, 0, ix + 1.0, true, &buf[2]);
-                clipAxis(*rest, 0, ix + 1.0, false, spare);
-                std::swap(rest, spare);
-                col = &buf[2];
-            }
-            Polygon cellBuf, rowBuf[2];
-            Polygon* colRest = col;
-            for (int iy = iy0; iy <= iy1 && colRest->n >= 3; ++iy) {
-                Polygon* cell = colRest;
-                if (iy < iy1) {
-                    Polygon* next = colRest == &rowBuf[0] ? &rowBuf[1] : &rowBuf[0];
-                    clipAxis(*colRest, 1, iy + 1.0, true, &cellBuf);
-                    clipAxis(*colRest, 1, iy + 1.0, false, next);
-                    colRest = next;
-                    cell = &cellBuf;
-                }
-                if (cell->n < 3) continue;
-                Vec2 m;
-                const double area = polygonArea(*cell, &m);
-                emit(ix, iy, area, m);
-            }
-        }
+        return grid_.clip(c, 4, [&](int i, int j, int ch, double area, Vec2 m) {
+            const double rho = density(i, j, ch, m);
+            if (rho > 0) pieces.push_back({static_cast<size_t>(j) * ow_ + i, area * rho});
+        });
     }
 
     // The output's solid angle per pixel^2 at m in texel (i, j) of chart ch: linear over
@@ -1098,24 +1171,530 @@ class ExactArea {
     const Image& src_;
     const Layout& from_;
     const Layout& to_;
+    const TexelGrid grid_;
     const int nc_, ow_, oh_;
     std::vector<double> scale_;
     std::vector<float> rho_, gx_, gy_;
     std::vector<signed char> chartOf_;  // chart of each output texel, -1 outside
-    bool periodicX_ = false, hasRects_ = false, separable_ = false;
+    bool separable_ = false;
     bool multiChart_ = false, maybePartial_ = false;  // of the source
-    bool outMultiChart_ = false;
     std::vector<Vec3> east_, eastMid_;
     std::vector<Vec2> rowMid_;  // (cos lat, sin lat) of each row's centre line
     Vec3 north_;
 };
 
-// The exact area filter when it applies (see ExactArea): every source value finite, and its
-// per-thread fixed-point sums and density model taking no more memory than the pyramid the
-// mip-map path would build (a third of the source), which holds where the source has
-// about 9x the output's pixels (one thread; 15x for two). Otherwise false.
+// The exact area filter where the source is not much finer than the output (1:1, 2x and
+// magnification), by gathering: each output texel's footprint is mapped into the source
+// and clipped against the source's texel grid, L_o = sum_s W_os / Omega_o, with Omega_o the
+// texel's exact solid angle.
+//
+// The footprint is the polygon of the texel's edges mapped into the source, each edge a
+// polyline through its mapped corners and midpoint, bisected further where a segment's
+// mapped midpoint lies more than kGatherSagitta from its chord (up to 16 segments). An
+// edge's polyline depends on the edge alone, so neighbouring texels share it and their
+// footprints tile the source exactly: the pieces of one source texel sum to its whole
+// area, and with a density whose mean over the texel is Omega_s the flux is conserved to
+// rounding. A footprint around a lat-long pole is the cap between its outline and the
+// pole's line. Where an edge cannot be resolved (it crosses an octahedral fold, a disc rim
+// or the valid region's edge) the texel is split into 2x2 sub-texels, whose outer edges are
+// the halves of its own (the neighbours' polylines still), recursively to kMaxDepth; a
+// sub-texel still unresolved there is point-sampled at its centre with its own solid angle.
+// Those sub-texels, near singular points and in partial output texels, are the only place
+// where the flux is not exact.
+//
+// Reconstruction: piecewise linear in source pixels, mean-preserving (Jones 1999, second
+// order): L(x) = L_s + g_s . (x - c_s) over texel s, g_s the central differences of its
+// neighbours, limited (Barth & Jespersen 1989) so that L stays within the range of the
+// texel and its four neighbours: no new extremum, no negative value from positive data.
+// A piece's gradient term is weighted by the texel's mean density, so it sums to zero over
+// the texel and the flux stays exact. Whole source texels inside a footprint contribute
+// L_s Omega_s exactly (the term vanishes), so when minifying this is the integral of the
+// piecewise-constant source except along the footprint's boundary; when magnifying it is
+// the linear reconstruction, smooth where the source is.
+// Each output texel is computed by one thread in a fixed order: results do not depend on
+// the thread count.
+
+// Largest distance (source pixels) between a footprint segment's mapped midpoint and its
+// chord before the segment is bisected. With the midpoint always a vertex, misplaced area
+// is about a quarter of this per pixel of edge: 1e-3, the scatter's kMaxBow.
+constexpr double kGatherSagitta = 4e-3;
+// Bisections of one footprint edge (8 segments, 17 points with their midpoints).
+constexpr int kEdgeDepth = 3;
+// Most sub-texel levels below an output texel (64x64 sub-texels, only along the curves
+// where the map is singular or the valid region ends).
+constexpr int kGatherMaxDepth = 6;
+// Largest footprint (source pixels) clipped whole (a pole's cap excepted): larger ones are
+// split.
+constexpr double kGatherExtent = 24.0;
+
+class AreaGather {
+  public:
+    // Source texels' density model and gradients, kept for the texels recent rows touched
+    // (direct-mapped by texel index; one per thread, reused across its rows).
+    struct Cache {
+        static constexpr size_t kSlots = 1 << 16;
+        explicit Cache(int nc)
+            : stride(3 + 2 * size_t(nc)), key(kSlots, -1), values(kSlots * stride) {}
+        size_t stride;
+        std::vector<long long> key;
+        std::vector<double> values;  // rho, gx, gy, then the gradient (x, y per channel)
+    };
+
+    // `linear`: the piecewise-linear reconstruction (else piecewise constant).
+    AreaGather(const Image& src, const Layout& from, const Layout& to, bool linear)
+        : src_(src),
+          from_(from),
+          to_(to),
+          grid_(from),
+          nc_(src.channels),
+          ow_(to.width()),
+          linear_(linear) {
+        const LayoutKind fk = from.spec().kind, tk = to.spec().kind;
+        maybePartial_ = from.spec().edgeSampled() || fk == LayoutKind::Angular ||
+                        fk == LayoutKind::MirrorBall || fk == LayoutKind::Paraboloid;
+        outMultiChart_ = tk == LayoutKind::Cube || tk == LayoutKind::Paraboloid;
+        outMaybePartial_ = to.spec().edgeSampled() || tk == LayoutKind::Angular ||
+                           tk == LayoutKind::MirrorBall || tk == LayoutKind::Paraboloid;
+        if (fk == LayoutKind::LatLong) {
+            // The lat-long's area element depends on the row alone: each row's exact texel
+            // solid angle and the element's slope across the row.
+            const int w = from.width(), h = from.height();
+            rowRho_.resize(h), rowSlope_.resize(h);
+            std::vector<double> om(w);
+            for (int j = 0; j < h; ++j) {
+                from.rowSolidAngles(j, om.data());
+                const Vec2 c{0.5 * w, j + 0.5};
+                rowRho_[j] = om[w / 2];
+                rowSlope_[j] =
+                    2 * (from.areaElement({c.x, c.y + 0.25}) - from.areaElement({c.x, c.y - 0.25}));
+            }
+        }
+    }
+
+    // Output rows [j0, j1) into `out` (rows of nc values per texel).
+    void rows(int j0, int j1, Image& out, Cache& cache) const {
+        std::vector<double> om(ow_), sum(nc_);
+        std::vector<int> charts(ow_, 0), prevCharts;
+        // Per row: its top and bottom grid points (each with the chart of the texel to its
+        // right, the last with its left neighbour's) and edges; its vertical edges are
+        // made texel by texel, the right one becoming the next texel's left.
+        std::vector<Vertex> top(ow_ + 1), bottom(ow_ + 1);
+        EdgeRow topEdges, bottomEdges;
+        bool haveBottom = false;
+        for (int j = j0; j < j1; ++j) {
+            to_.rowSolidAngles(j, om.data());
+            if (outMultiChart_)
+                for (int i = 0; i < ow_; ++i) charts[i] = to_.chart({i + 0.5, j + 0.5});
+            auto chartAt = [&](int x) { return charts[std::min(x, ow_ - 1)]; };
+            auto line = [&](int y, std::vector<Vertex>& pts, EdgeRow& edges) {
+                for (int x = 0; x <= ow_; ++x)
+                    pts[x] = checkedVertex({double(x), double(y)}, chartAt(x));
+                edges.clear();
+                EdgeLine e;
+                for (int x = 0; x < ow_; ++x) {
+                    const Vec2 a{double(x), double(y)}, b{x + 1.0, double(y)};
+                    // A right end on a chart boundary, with this texel's formula.
+                    const Vertex vb =
+                        chartAt(x + 1) == charts[x] ? pts[x + 1] : checkedVertex(b, charts[x]);
+                    edgeLine(a, b, charts[x], pts[x], vb, &e);
+                    edges.push(e);
+                }
+            };
+            if (haveBottom && charts == prevCharts) {
+                std::swap(top, bottom), std::swap(topEdges, bottomEdges);
+            } else {
+                line(j, top, topEdges);
+            }
+            line(j + 1, bottom, bottomEdges);
+            haveBottom = true, prevCharts = charts;
+            EdgeLine edges[4];  // top, right, bottom, left
+            edgeLine({0.0, double(j)}, {0.0, j + 1.0}, charts[0], top[0], bottom[0], &edges[3]);
+            float* o = out.at(0, j);
+            for (int i = 0; i < ow_; ++i, o += nc_) {
+                const int ch = charts[i];
+                if (i > 0) {
+                    if (charts[i - 1] == ch) {
+                        std::swap(edges[3], edges[1]);
+                    } else {  // a left edge on a chart boundary, with this texel's formula
+                        const Vec2 a{double(i), double(j)}, b{double(i), j + 1.0};
+                        edgeLine(a, b, ch, checkedVertex(a, ch), checkedVertex(b, ch), &edges[3]);
+                    }
+                }
+                const Vec2 a{i + 1.0, double(j)}, b{i + 1.0, j + 1.0};
+                if (i + 1 < ow_ && charts[i + 1] == ch)
+                    edgeLine(a, b, ch, top[i + 1], bottom[i + 1], &edges[1]);
+                else
+                    edgeLine(a, b, ch, checkedVertex(a, ch), checkedVertex(b, ch), &edges[1]);
+                for (int k = 0; k < nc_; ++k) o[k] = 0.0f;
+                if (!(om[i] > 0)) continue;
+                topEdges.get(i, &edges[0]), bottomEdges.get(i, &edges[2]);
+                const EdgeLine* e[4] = {&edges[0], &edges[1], &edges[2], &edges[3]};
+                std::fill(sum.begin(), sum.end(), 0.0);
+                square({double(i), double(j)}, 1.0, ch, e, 0, sum.data(), cache);
+                for (int k = 0; k < nc_; ++k) o[k] = static_cast<float>(sum[k] / om[i]);
+            }
+        }
+    }
+
+  private:
+    // A footprint edge: the output segment a -> b (chart c) and its image, points from
+    // start to end, each with its parameter along the edge (0..1) and whether the segment
+    // to the next point is resolved (straight to within kGatherSagitta, both ends valid).
+    // Every resolved segment carries its mapped midpoint, so the points come in triples
+    // (start, midpoint, end) through which each piece of the edge is a parabola.
+    struct EdgeLine {
+        static constexpr int kMax = (2 << kEdgeDepth) + 1;
+        Vec2 a, b;
+        int c = 0;
+        int n = 0;
+        Vertex v[kMax];
+        double t[kMax];
+        bool ok[kMax];
+        bool resolved() const {
+            for (int k = 0; k + 1 < n; ++k)
+                if (!ok[k]) return false;
+            return true;
+        }
+        void add(const Vertex& x, double tx, bool okx) { v[n] = x, t[n] = tx, ok[n] = okx, ++n; }
+    };
+
+    // One row's horizontal edges, packed (most have 3 points).
+    struct EdgeRow {
+        std::vector<int> start;
+        std::vector<Vertex> v;
+        std::vector<double> t;
+        std::vector<char> ok;
+        std::vector<Vec2> ends;
+        std::vector<int> chart;
+        void clear() {
+            start.assign(1, 0), v.clear(), t.clear(), ok.clear(), ends.clear(), chart.clear();
+        }
+        void push(const EdgeLine& e) {
+            v.insert(v.end(), e.v, e.v + e.n), t.insert(t.end(), e.t, e.t + e.n);
+            ok.insert(ok.end(), e.ok, e.ok + e.n);
+            ends.push_back(e.a), ends.push_back(e.b), chart.push_back(e.c);
+            start.push_back(static_cast<int>(v.size()));
+        }
+        void get(int x, EdgeLine* e) const {
+            const int s0 = start[x];
+            e->n = start[x + 1] - s0;
+            for (int k = 0; k < e->n; ++k)
+                e->v[k] = v[s0 + k], e->t[k] = t[s0 + k], e->ok[k] = ok[s0 + k];
+            e->a = ends[2 * x], e->b = ends[2 * x + 1], e->c = chart[x];
+        }
+    };
+
+    static Vertex invalid() {
+        Vertex v;
+        v.d = {0, 0, 0};
+        v.p = {std::numeric_limits<double>::quiet_NaN(), 0.0};
+        return v;
+    }
+    static bool valid(const Vertex& v) { return !std::isnan(v.p.x); }
+
+    // The output point q, with chart c's formula, as a vertex of the source grid (invalid
+    // outside the output's valid region).
+    Vertex checkedVertex(Vec2 q, int c) const {
+        if (outMaybePartial_ && !to_.inside(q)) return invalid();
+        return grid_.vertexAt(to_.extendedDirection(q, c));
+    }
+
+    // The polyline of the output edge a -> b (chart c) whose ends map to va, vb.
+    void edgeLine(Vec2 a, Vec2 b, int c, const Vertex& va, const Vertex& vb, EdgeLine* e) const {
+        e->a = a, e->b = b, e->c = c, e->n = 0;
+        e->add(va, 0.0, true);
+        bisect(a, b, 0.0, 1.0, c, va, vb, 0, e);
+        e->add(vb, 1.0, true);
+    }
+    // Appends the points strictly between a and b (the midpoint of a straight segment, or
+    // those of its halves), or marks the segment unresolved.
+    void bisect(Vec2 a, Vec2 b, double ta, double tb, int c, const Vertex& va, const Vertex& vb,
+                int depth, EdgeLine* e) const {
+        if (!valid(va) || !valid(vb)) {
+            e->ok[e->n - 1] = false;
+            return;
+        }
+        const Vec2 m{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+        const double tm = 0.5 * (ta + tb);
+        const Vertex vm = checkedVertex(m, c);
+        if (valid(vm) && straight(va, vm, vb)) {
+            e->add(vm, tm, true);
+            return;
+        }
+        if (depth >= kEdgeDepth || !valid(vm)) {
+            e->ok[e->n - 1] = false;
+            return;
+        }
+        bisect(a, m, ta, tm, c, va, vm, depth + 1, e);
+        e->add(vm, tm, true);
+        bisect(m, b, tm, tb, c, vm, vb, depth + 1, e);
+    }
+
+    // True when m lies within kGatherSagitta of the chord a-b in the source (in m's chart,
+    // continued; unwrapped across the lat-long seam).
+    bool straight(const Vertex& a, const Vertex& m, const Vertex& b) const {
+        Vec2 pa = a.p, pb = b.p;
+        if (grid_.multiChart()) {
+            const int ch = from_.chart(m.p);
+            if (from_.chart(pa) != ch && !from_.extendedPosition(a.d, ch, &pa)) return false;
+            if (from_.chart(pb) != ch && !from_.extendedPosition(b.d, ch, &pb)) return false;
+        }
+        if (grid_.periodicX()) pa.x = grid_.unwrap(pa.x, m.p.x), pb.x = grid_.unwrap(pb.x, m.p.x);
+        const double dx = 0.5 * (pa.x + pb.x) - m.p.x, dy = 0.5 * (pa.y + pb.y) - m.p.y;
+        return dx * dx + dy * dy <= kGatherSagitta * kGatherSagitta;
+    }
+
+    // The two halves of edge e at its parameter 1/2. Its point there, and the halves'
+    // midpoints where they have none (a half of a straight edge), are mapped; a split edge
+    // belongs to a texel that is subdivided, so its neighbour is unresolved too (the same
+    // edge) or shares only the unchanged points.
+    void split(const EdgeLine& e, EdgeLine* first, EdgeLine* second) const {
+        const Vec2 m{0.5 * (e.a.x + e.b.x), 0.5 * (e.a.y + e.b.y)};
+        int k = 0;
+        while (k + 1 < e.n && e.t[k + 1] <= 0.5) ++k;  // e.t[k] <= 1/2 < e.t[k + 1]
+        const bool have = e.t[k] == 0.5;
+        const Vertex vm = have ? e.v[k] : checkedVertex(m, e.c);
+        const bool okMid = have ? e.ok[k] : e.ok[k];
+        first->a = e.a, first->b = m, second->a = m, second->b = e.b;
+        first->c = second->c = e.c;
+        first->n = second->n = 0;
+        for (int i = 0; i <= k; ++i)
+            if (e.t[i] < 0.5) first->add(e.v[i], 2 * e.t[i], e.ok[i]);
+        first->add(vm, 1.0, true);
+        second->add(vm, 0.0, okMid);
+        for (int i = k + 1; i < e.n; ++i) second->add(e.v[i], 2 * e.t[i] - 1, e.ok[i]);
+        for (EdgeLine* h : {first, second})
+            if (h->n == 2 && h->ok[0]) {  // a half of a straight segment: its own midpoint
+                const Vertex x = h->v[1];
+                const Vec2 hm{0.5 * (h->a.x + h->b.x), 0.5 * (h->a.y + h->b.y)};
+                const Vertex vq = checkedVertex(hm, h->c);
+                h->n = 1;
+                h->add(vq, 0.5, true);
+                h->add(x, 1.0, true);
+                if (!valid(vq)) h->ok[0] = h->ok[1] = false;
+            }
+    }
+
+    // The output square at o (side `size`, chart oc) with edges e[] (top and bottom left to
+    // right, right and left top to bottom): its integral added to sum.
+    void square(Vec2 o, double size, int oc, const EdgeLine* const* e, int depth, double* sum,
+                Cache& cache) const {
+        bool resolved = true;
+        for (int k = 0; k < 4; ++k) resolved = resolved && e[k]->resolved();
+        if (resolved) {
+            // Around the square: top, right, bottom reversed, left reversed (each edge's
+            // last point is the next edge's first).
+            Vertex poly[4 * (EdgeLine::kMax - 1)];
+            int n = 0;
+            for (int k = 0; k + 1 < e[0]->n; ++k) poly[n++] = e[0]->v[k];
+            for (int k = 0; k + 1 < e[1]->n; ++k) poly[n++] = e[1]->v[k];
+            for (int k = e[2]->n - 1; k > 0; --k) poly[n++] = e[2]->v[k];
+            for (int k = e[3]->n - 1; k > 0; --k) poly[n++] = e[3]->v[k];
+            double orientation = 1;
+            if (grid_.clip(
+                    poly, n,
+                    [&](int i, int j, int ch, double area, Vec2 m) {
+                        piece(i, j, ch, area, m, sum, cache);
+                    },
+                    kGatherExtent, true, &orientation)) {
+                for (int k = 0; k < 4; ++k) bulge(*e[k], k < 2 ? orientation : -orientation, sum);
+                return;
+            }
+        }
+        if (depth >= kGatherMaxDepth) {
+            point({o.x + 0.5 * size, o.y + 0.5 * size}, size, oc, sum, cache);
+            return;
+        }
+        // 2x2 sub-squares: the outer edges' halves, and the cross through the centre.
+        const double h = 0.5 * size;
+        EdgeLine halves[4][2], cross[4];
+        for (int k = 0; k < 4; ++k) split(*e[k], &halves[k][0], &halves[k][1]);
+        const Vec2 c{o.x + h, o.y + h};
+        const Vertex vc = checkedVertex(c, oc);
+        edgeLine({c.x, o.y}, c, oc, halves[0][1].v[0], vc, &cross[0]);         // up
+        edgeLine(c, {o.x + size, c.y}, oc, vc, halves[1][1].v[0], &cross[1]);  // right
+        edgeLine(c, {c.x, o.y + size}, oc, vc, halves[2][1].v[0], &cross[2]);  // down
+        edgeLine({o.x, c.y}, c, oc, halves[3][1].v[0], vc, &cross[3]);         // left
+        const EdgeLine* sub[4][4] = {
+            {&halves[0][0], &cross[0], &cross[3], &halves[3][0]},  // top left
+            {&halves[0][1], &halves[1][0], &cross[1], &cross[0]},  // top right
+            {&cross[3], &cross[2], &halves[2][0], &halves[3][1]},  // bottom left
+            {&cross[1], &halves[1][1], &halves[2][1], &cross[2]},  // bottom right
+        };
+        const Vec2 origin[4] = {o, {c.x, o.y}, {o.x, c.y}, c};
+        for (int k = 0; k < 4; ++k) square(origin[k], h, oc, sub[k], depth + 1, sum, cache);
+    }
+
+    // The edges are parabolas through each triple (start, midpoint, end) of their points,
+    // not the polygon's chords: the segment between the two adds (1/3) of the triangle's
+    // signed area, cross(m - a, b - a) / 6, to the footprint (to the source texel holding
+    // the midpoint). The neighbour across the edge takes the same area away, so the tiling
+    // stays exact. `sign`: the polygon's orientation, negated for an edge traversed backwards.
+    void bulge(const EdgeLine& e, double sign, double* sum) const {
+        for (int k = 0; k + 2 < e.n; k += 2) {
+            const Vertex &va = e.v[k], &vm = e.v[k + 1], &vb = e.v[k + 2];
+            Vec2 a = va.p, b = vb.p;
+            const Vec2 m = vm.p;
+            int ch = 0;
+            if (grid_.multiChart()) {
+                ch = from_.chart(m);
+                if (from_.chart(a) != ch && !from_.extendedPosition(va.d, ch, &a)) continue;
+                if (from_.chart(b) != ch && !from_.extendedPosition(vb.d, ch, &b)) continue;
+            }
+            if (grid_.periodicX()) a.x = grid_.unwrap(a.x, m.x), b.x = grid_.unwrap(b.x, m.x);
+            const double area =
+                sign * ((m.x - a.x) * (b.y - a.y) - (m.y - a.y) * (b.x - a.x)) / 6.0;
+            const int i = std::clamp(static_cast<int>(std::floor(m.x)), 0, from_.width() - 1);
+            const int j = std::clamp(static_cast<int>(std::floor(m.y)), 0, from_.height() - 1);
+            // (A sliver along the edge: the texel's value and the area element at m are
+            // accurate enough, and the same from both sides.)
+            double w;
+            if (maybePartial_ && from_.texelPartial(i, j)) {
+                Vec3 d;
+                w = area * from_.tap(m, ch, &d);
+            } else {
+                w = area * (rowRho_.empty() ? from_.areaElement(m)
+                                            : rowRho_[j] + rowSlope_[j] * (m.y - j - 0.5));
+            }
+            const float* v = src_.at(i, j);
+            for (int c = 0; c < nc_; ++c) sum[c] += w * v[c];
+        }
+    }
+
+    // A sub-square's sample: the reconstruction at its centre times its solid angle. One
+    // on the edge of the output's valid region is weighted by its valid fraction (4x4
+    // points) and sampled at their mean.
+    void point(Vec2 q, double size, int oc, double* sum, Cache& cache) const {
+        double fraction = 1;
+        if (outMaybePartial_ && !(to_.inside({q.x - 0.5 * size, q.y - 0.5 * size}) &&
+                                  to_.inside({q.x + 0.5 * size, q.y - 0.5 * size}) &&
+                                  to_.inside({q.x - 0.5 * size, q.y + 0.5 * size}) &&
+                                  to_.inside({q.x + 0.5 * size, q.y + 0.5 * size}))) {
+            int n = 0;
+            double sx = 0, sy = 0;
+            for (int b = 0; b < 4; ++b)
+                for (int a = 0; a < 4; ++a) {
+                    const Vec2 r{q.x + (a - 1.5) * 0.25 * size, q.y + (b - 1.5) * 0.25 * size};
+                    if (to_.inside(r)) ++n, sx += r.x, sy += r.y;
+                }
+            if (n == 0) return;
+            fraction = n / 16.0, q = {sx / n, sy / n};
+        }
+        const double w = to_.areaElement(q) * size * size * fraction;
+        if (!(w > 0)) return;
+        const Vec2 p = from_.lookupPosition(to_.extendedDirection(q, oc));
+        const int i = std::clamp(static_cast<int>(std::floor(p.x)), 0, from_.width() - 1);
+        const int j = std::clamp(static_cast<int>(std::floor(p.y)), 0, from_.height() - 1);
+        const float* v = src_.at(i, j);
+        const bool linear = linear_ && !(maybePartial_ && from_.texelPartial(i, j));
+        const double* g = linear ? model(i, j, from_.chart(p), cache) + 3 : nullptr;
+        for (int k = 0; k < nc_; ++k)
+            sum[k] += w * (v[k] +
+                           (g ? g[2 * k] * (p.x - i - 0.5) + g[2 * k + 1] * (p.y - j - 0.5) : 0.0));
+    }
+
+    // Piece of source texel (i, j), chart ch: `area` px^2 with centroid m (texel coordinates).
+    void piece(int i, int j, int ch, double area, Vec2 m, double* sum, Cache& cache) const {
+        const float* v = src_.at(i, j);
+        if (maybePartial_ && from_.texelPartial(i, j)) {
+            Vec3 d;
+            const double w = area * from_.tap(m, ch, &d);
+            for (int k = 0; k < nc_; ++k) sum[k] += v[k] * w;
+            return;
+        }
+        const bool whole = area > 1 - 1e-9;  // no slope or gradient term
+        const double dx = m.x - i - 0.5, dy = m.y - j - 0.5;
+        if (!linear_ && !rowRho_.empty()) {  // lat-long: the density from the row tables
+            const double w = whole ? rowRho_[j] : area * (rowRho_[j] + rowSlope_[j] * dy);
+            for (int k = 0; k < nc_; ++k) sum[k] += v[k] * w;
+            return;
+        }
+        const double* md = model(i, j, ch, cache);
+        const double w = whole ? md[0] : area * (md[0] + md[1] * dx + md[2] * dy);
+        if (!linear_ || whole) {
+            for (int k = 0; k < nc_; ++k) sum[k] += v[k] * w;
+            return;
+        }
+        const double wg = area * md[0];
+        const double* g = md + 3;
+        for (int k = 0; k < nc_; ++k) sum[k] += v[k] * w + wg * (g[2 * k] * dx + g[2 * k + 1] * dy);
+    }
+
+    // Source texel (i, j)'s model: its density (solid angle per pixel^2, linear: the mean,
+    // which is the texel's exact solid angle, and slopes from the area element a quarter
+    // texel either side), then its limited gradient per channel.
+    const double* model(int i, int j, int ch, Cache& cache) const {
+        const long long idx = static_cast<long long>(j) * from_.width() + i;
+        const size_t slot = static_cast<size_t>(idx) % Cache::kSlots;
+        double* md = cache.values.data() + slot * cache.stride;
+        if (cache.key[slot] == idx) return md;
+        cache.key[slot] = idx;
+        const Vec2 c{i + 0.5, j + 0.5};
+        if (!rowRho_.empty()) {
+            md[0] = rowRho_[j], md[1] = 0, md[2] = rowSlope_[j];
+        } else {
+            md[0] = from_.texelSolidAngle(i, j);
+            md[1] =
+                2 * (from_.areaElement({c.x + 0.25, c.y}) - from_.areaElement({c.x - 0.25, c.y}));
+            md[2] =
+                2 * (from_.areaElement({c.x, c.y + 0.25}) - from_.areaElement({c.x, c.y - 0.25}));
+        }
+        if (linear_) gradient(i, j, ch, src_.at(i, j), md + 3);
+        return md;
+    }
+
+    // The limited gradient of source texel (i, j) (chart ch, values v): g[2k], g[2k+1] the
+    // x and y slopes of channel k per source pixel (0 without a usable neighbour).
+    void gradient(int i, int j, int ch, const float* v, double* g) const {
+        const float* n[4] = {neighbour(i - 1, j, ch), neighbour(i + 1, j, ch),
+                             neighbour(i, j - 1, ch), neighbour(i, j + 1, ch)};
+        for (int k = 0; k < nc_; ++k) {
+            const double c = v[k];
+            double lo = c, hi = c, s[2];
+            for (int axis = 0; axis < 2; ++axis) {
+                const float *m = n[2 * axis], *p = n[2 * axis + 1];
+                s[axis] = m && p ? 0.5 * (double(p[k]) - m[k]) : p ? p[k] - c : m ? c - m[k] : 0.0;
+                if (m) lo = std::min(lo, double(m[k])), hi = std::max(hi, double(m[k]));
+                if (p) lo = std::min(lo, double(p[k])), hi = std::max(hi, double(p[k]));
+            }
+            // The largest excursion over the texel is at a corner: |sx|/2 + |sy|/2.
+            const double ext = 0.5 * (std::abs(s[0]) + std::abs(s[1]));
+            const double phi = ext > 0 ? std::min({1.0, (hi - c) / ext, (c - lo) / ext}) : 0.0;
+            g[2 * k] = phi * s[0], g[2 * k + 1] = phi * s[1];
+        }
+    }
+
+    // Source texel (i, j) when it is a valid neighbour in chart ch (across the lat-long
+    // seam, never across a chart edge or into a partial texel), else null.
+    const float* neighbour(int i, int j, int ch) const {
+        const int w = from_.width(), h = from_.height();
+        if (j < 0 || j >= h) return nullptr;
+        if (grid_.periodicX()) i = i < 0 ? i + w : i >= w ? i - w : i;
+        if (i < 0 || i >= w) return nullptr;
+        if (grid_.multiChart() && from_.chart({i + 0.5, j + 0.5}) != ch) return nullptr;
+        if (maybePartial_ && from_.texelPartial(i, j)) return nullptr;
+        return src_.at(i, j);
+    }
+
+    const Image& src_;
+    const Layout& from_;
+    const Layout& to_;
+    const TexelGrid grid_;
+    const int nc_, ow_;
+    const bool linear_;
+    bool maybePartial_ = false, outMultiChart_ = false, outMaybePartial_ = false;
+    std::vector<double> rowRho_, rowSlope_;
+};
+
+// The exact area filters when they apply: every source value finite (else false, and the
+// mip-map path takes over). Scattering (ExactArea) where its per-thread fixed-point sums
+// and density model take no more memory than the pyramid the mip-map path would build (a
+// third of the source), which holds where the source has about 9x the output's pixels (one
+// thread; 15x for two); otherwise gathering (AreaGather) for the exact filter, and false
+// for the area filter.
 bool exactArea(const Image& src, const Layout& from, const Layout& to, int threads,
                const ResampleOptions& opt, ResampleResult* res) {
+    const bool gather = opt.filter == Filter::Exact;
     const size_t inValues = src.pixels.size();
     const size_t outValues = static_cast<size_t>(to.width()) * to.height() * src.channels;
     const size_t budget = inValues * sizeof(float) / 3;
@@ -1127,7 +1706,7 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
         budget > shared
             ? static_cast<int>(std::min<size_t>(threads, (budget - shared) / (8 * outValues)))
             : 0;
-    if (maxThreads < 1) return false;
+    if (maxThreads < 1 && !gather) return false;
     const int nc = src.channels;
     // One pass over the source: its flux (summed as computeFlux does: per row in double,
     // rows in order) and its largest |value| per channel (the fixed-point scale); any NaN
@@ -1135,9 +1714,12 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
     std::vector<float> rowMax(static_cast<size_t>(src.height) * nc, 0.0f);
     std::vector<double> rowSums(static_cast<size_t>(src.height) * nc, 0.0);
     std::atomic<bool> finite{true};
+    std::atomic<size_t> validIn{0};
     parallelFor(src.height, threads, [&](int j) {
         std::vector<double> om(src.width);
         from.rowSolidAngles(j, om.data());
+        validIn += static_cast<size_t>(
+            std::count_if(om.begin(), om.end(), [](double x) { return x > 0; }));
         const float* row = src.at(0, j);
         size_t bad = 0;
         rowFlux(row, om.data(), src.width, nc, rowSums.data() + static_cast<size_t>(j) * nc, &bad);
@@ -1154,12 +1736,30 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
     for (int j = 0; j < src.height; ++j)
         for (int c = 0; c < nc; ++c) res->fluxIn[c] += rowSums[static_cast<size_t>(j) * nc + c];
 
-    const ExactArea ea(src, from, to, threads, maxAbs);
     std::atomic<int> rowsDone{0};
-    auto progress = [&](int rows) {
+    auto progress = [&](int rows, int of) {
         const int done = rowsDone += rows;
-        if (opt.progress) opt.progress(static_cast<double>(done) / src.height);
+        if (opt.progress) opt.progress(static_cast<double>(done) / of);
     };
+    res->image = Image::uninitialized(to.width(), to.height(), nc, src.channelNames);
+    res->image.metadata = src.metadata;
+    if (maxThreads < 1) {
+        // Too little memory for the scatter's sums (the source is not many times finer
+        // than the output): gather, one output row at a time.
+        const AreaGather ag(src, from, to, true);
+        const int blockRows = 8, blocks = (to.height() + blockRows - 1) / blockRows;
+        std::atomic<int> next{0};
+        parallelFor(threads, threads, [&](int) {
+            AreaGather::Cache cache(nc);
+            for (int b; (b = next++) < blocks;) {
+                const int j0 = b * blockRows, j1 = std::min(to.height(), j0 + blockRows);
+                ag.rows(j0, j1, res->image, cache);
+                progress(j1 - j0, to.height());
+            }
+        });
+        return true;
+    }
+    const ExactArea ea(src, from, to, threads, maxAbs);
     const int chunkRows = 8, chunks = (src.height + chunkRows - 1) / chunkRows;
     std::vector<std::vector<std::int64_t>> acc(maxThreads);
     std::atomic<int> next{0};
@@ -1169,13 +1769,11 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
         for (int k; (k = next++) < chunks;) {
             const int j0 = k * chunkRows, j1 = std::min(src.height, j0 + chunkRows);
             ea.rows(j0, j1, [&](size_t cell, const double* f) { ea.addFixed(a, cell, f); });
-            progress(j1 - j0);
+            progress(j1 - j0, src.height);
         }
     });
     for (int t = 1; t < maxThreads; ++t)
         for (size_t k = 0; k < acc[0].size(); ++k) acc[0][k] += acc[t][k];
-    res->image = Image::uninitialized(to.width(), to.height(), nc, src.channelNames);
-    res->image.metadata = src.metadata;
     ea.finish(acc[0].data(), res->image, threads);
     return true;
 }
@@ -1192,14 +1790,15 @@ ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
     const int threads = resolveThreads(opt.threads);
     const int nc = src.channels;
     ResampleResult res;
-    if (opt.filter == Filter::Area && exactArea(src, from, to, threads, opt, &res)) {
+    if ((opt.filter == Filter::Area || opt.filter == Filter::Exact) &&
+        exactArea(src, from, to, threads, opt, &res)) {
         res.fluxOut = computeFlux(res.image, to, threads);
         res.relativeFluxDifference = relativeFluxDifference(res.fluxIn, res.fluxOut);
         return res;
     }
     // Everything else, and the area filter where the exact one declines: the mip-map path.
     ResampleOptions mip = opt;
-    if (mip.filter == Filter::Fast) mip.filter = Filter::Area;
+    if (mip.filter == Filter::Fast || mip.filter == Filter::Exact) mip.filter = Filter::Area;
     const Resampler r(src, from, to, mip, threads);
 
     res.image = Image::uninitialized(to.width(), to.height(), nc, src.channelNames);

@@ -1,9 +1,15 @@
 // Filtered inverse mapping between any two layouts.
 //
-// The area filter, minifying (the source has several times more texels than the output,
-// see exactArea in resample.cpp): the exact integral of the piecewise-constant source over
-// each output texel, every source texel split among the output texels by its exact overlap
-// with each, so the flux is conserved to rounding.
+// The area filter, minifying (the source has about 9x the output's texels or more, see
+// exactArea in resample.cpp), and the exact filter there: the exact integral of the
+// piecewise-constant source over each output texel, every source texel split among the
+// output texels by its exact overlap with each (scattering), so the flux is conserved to
+// rounding.
+//
+// The exact filter elsewhere (2x, 1:1, magnification): each output texel's footprint, its
+// edges mapped into the source, clipped against the source's texels (gathering), integrating
+// a limited piecewise-linear reconstruction of the source; the flux is conserved to rounding
+// except at singular points (folds, disc rims, poles), where sub-texels are point-sampled.
 //
 // Otherwise (the fast filter everywhere; the area filter at 1:1 and magnification), for
 // every output texel: its centre direction D; the footprint of the texel in the source

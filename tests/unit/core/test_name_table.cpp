@@ -31,7 +31,7 @@ TEST(NameTable, EveryNameParsesBackToItself) {
     expectRoundTrip(layoutNames(), parseLayoutName, layoutName, 7);
     expectRoundTrip(conventionNames(), parseConvention, conventionName, 8);
     expectRoundTrip(arrangementNames(), parseArrangement, arrangementName, 6);
-    expectRoundTrip(filterNames(), parseFilter, filterName, 5);
+    expectRoundTrip(filterNames(), parseFilter, filterName, 6);
     expectRoundTrip(toneMapNames(), parseToneMap, toneMapName, 4);
     expectRoundTrip(pixelTypeNames(), parsePixelType, pixelTypeName, 5);
     expectRoundTrip(nanPolicyNames(), parseNanPolicy, nanPolicyName, 3);
@@ -46,6 +46,7 @@ TEST(NameTable, EveryNameParsesBackToItself) {
 
 TEST(NameTable, AliasesParseToTheirValue) {
     EXPECT_EQ(parseFilter("box"), Filter::Area);
+    EXPECT_EQ(parseFilter("conservative"), Filter::Exact);
     EXPECT_EQ(parseFilter("point"), Filter::Nearest);
     EXPECT_EQ(parseToneMap("aces"), ToneMap::Filmic);
     EXPECT_EQ(parseNanPolicy("neighbours"), NanPolicy::Neighbors);

@@ -541,3 +541,258 @@ TEST(ExactArea, MagnificationStaysSmooth) {
                 eBilinear, eBox);
     EXPECT_LE(eArea, eBilinear * 1.0001);
 }
+
+// --filter exact: the exact area integral where the scatter declines (1:1, 2x and
+// magnification), by gathering each output texel's footprint from the source's texels.
+namespace {
+ResampleOptions exactFilter() {
+    ResampleOptions o;
+    o.filter = Filter::Exact;
+    return o;
+}
+
+// The gather's reconstruction, written out again: texel value plus its gradient (central
+// differences of the 4 neighbours in the same chart, not partial, across the lat-long seam),
+// scaled so that the texel's corners stay within the range of it and its neighbours, the
+// gradient term weighted by the texel's mean area element over the local one (so that it
+// integrates to zero over the texel's solid angle). Partial texels are constant.
+float linearAt(const Image& src, const Layout& L, Vec2 p, int c) {
+    const int w = L.width(), h = L.height();
+    const int i = std::clamp(int(std::floor(p.x)), 0, w - 1);
+    const int j = std::clamp(int(std::floor(p.y)), 0, h - 1);
+    const double v = src.at(i, j)[c];
+    if (L.texelPartial(i, j)) return float(v);
+    const bool wraps = L.spec().kind == LayoutKind::LatLong && !L.spec().edgeSampled();
+    const int ch = L.chart({i + 0.5, j + 0.5});
+    auto at = [&](int x, int y, double* out) {
+        if (wraps) x = (x + w) % w;
+        if (x < 0 || y < 0 || x >= w || y >= h) return false;
+        if (L.chart({x + 0.5, y + 0.5}) != ch || L.texelPartial(x, y)) return false;
+        *out = src.at(x, y)[c];
+        return true;
+    };
+    double n[4];
+    const bool has[4] = {at(i - 1, j, &n[0]), at(i + 1, j, &n[1]), at(i, j - 1, &n[2]),
+                         at(i, j + 1, &n[3])};
+    double lo = v, hi = v, g[2];
+    for (int a = 0; a < 2; ++a) {
+        const bool m = has[2 * a], q = has[2 * a + 1];
+        g[a] = m && q ? 0.5 * (n[2 * a + 1] - n[2 * a])
+               : q    ? n[2 * a + 1] - v
+               : m    ? v - n[2 * a]
+                      : 0;
+    }
+    for (int k = 0; k < 4; ++k)
+        if (has[k]) lo = std::min(lo, n[k]), hi = std::max(hi, n[k]);
+    const double ext = 0.5 * (std::abs(g[0]) + std::abs(g[1]));
+    const double phi = ext > 0 ? std::min({1.0, (hi - v) / ext, (v - lo) / ext}) : 0.0;
+    const double density = L.texelSolidAngle(i, j) / L.areaElement(p);
+    return float(v + density * phi * (g[0] * (p.x - i - 0.5) + g[1] * (p.y - j - 0.5)));
+}
+
+// bruteForceBox of that reconstruction.
+Image bruteForceLinear(const Image& src, const Layout& from, const Layout& to, int n) {
+    Image out(to.width(), to.height(), src.channels);
+    parallelFor(to.height(), 0, [&](int j) {
+        std::vector<double> sum(src.channels);
+        for (int i = 0; i < to.width(); ++i) {
+            if (!(to.texelSolidAngle(i, j) > 0)) continue;
+            const int ch = to.chart({i + 0.5, j + 0.5});
+            std::fill(sum.begin(), sum.end(), 0.0);
+            double wsum = 0;
+            for (int b = 0; b < n; ++b)
+                for (int a = 0; a < n; ++a) {
+                    Vec3 d;
+                    const double w = to.tap({i + (a + 0.5) / n, j + (b + 0.5) / n}, ch, &d);
+                    if (!(w > 0)) continue;
+                    const Vec2 p = from.position(d);
+                    for (int c = 0; c < src.channels; ++c) sum[c] += w * linearAt(src, from, p, c);
+                    wsum += w;
+                }
+            if (wsum > 0)
+                for (int c = 0; c < src.channels; ++c) out.at(i, j)[c] = float(sum[c] / wsum);
+        }
+    });
+    return out;
+}
+}  // namespace
+
+TEST(ExactGather, ConservesFluxForEveryPairAtEveryRatio) {
+    // Every pair of the layout variants, the source at half, the same and twice the output's
+    // resolution. Where every footprint is a polygon of the source the flux is exact to
+    // rounding; the sub-texels that are point-sampled (kGatherMaxDepth) where it is not
+    // move a little: at octahedral folds, the mirror ball's rim (one direction), disc rims
+    // and lat-long poles seen from a finer output. Bounds per kind, just above the measured
+    // worst (printed with ENVMAP_TEST_VERBOSE=1). A constant channel shows how exactly the
+    // footprints' shares are placed.
+    Environment rough;  // two rough channels, a soft one and a constant
+    rough.channels = 4;
+    rough.smooth = [](Vec3 d, float* o) {
+        const double n = std::sin(40 * d.x) * std::sin(37 * d.y + 1) * std::sin(43 * d.z + 2);
+        o[0] = float(1 + 0.9 * n), o[1] = float(std::exp(8 * (d.y - 1))), o[2] = 0.5f, o[3] = 1;
+    };
+    auto folded = [](LayoutKind k) {
+        return k == LayoutKind::Octahedral || k == LayoutKind::EqualAreaOctahedral;
+    };
+    struct Worst {
+        double flux = 0, constant = 0;
+        std::string fluxPair, constPair;
+    };
+    std::map<std::string, Worst> worst;
+    for (const int scale : {1, 2, 4}) {  // source size in halves of the comparable size
+        for (const LayoutSpec& s0 : comparableSpecs()) {
+            const LayoutSpec ss =
+                LayoutSpec::withSize(s0.kind, scale * s0.size() / 2, s0.convention, s0.arrangement);
+            auto from = makeLayout(ss);
+            const Image src = rasterize(rough, *from, 1);
+            for (const LayoutSpec& ds : comparableSpecs()) {
+                auto to = makeLayout(ds);
+                const ResampleResult r = resample(src, *from, *to, exactFilter());
+                double num = 0, den = 0;
+                std::vector<double> om(to->width());
+                for (int j = 0; j < to->height(); ++j) {
+                    to->rowSolidAngles(j, om.data());
+                    for (int i = 0; i < to->width(); ++i) {
+                        const double e = r.image.at(i, j)[3] - 1.0;
+                        num += om[i] * e * e, den += om[i];
+                    }
+                }
+                const double e = std::sqrt(num / den);
+                const std::string pair = ss.describe() + " -> " + ds.describe();
+                // Measured worst: 6.9e-5 and 7.4e-3 from a mirror ball; 3.0e-5 and 1.2e-3
+                // from or to a folded square; otherwise 2.4e-6 and 3e-4 (disc rims, poles
+                // magnified), 1e-9 where no footprint is split.
+                const char* kind = ss.kind == LayoutKind::MirrorBall ? "from a mirror ball"
+                                   : folded(ss.kind) || folded(ds.kind)
+                                       ? "from or to an octahedral square"
+                                       : "the others";
+                const double fluxBound = ss.kind == LayoutKind::MirrorBall    ? 1.5e-4
+                                         : folded(ss.kind) || folded(ds.kind) ? 5e-5
+                                                                              : 4e-6;
+                const double constBound = ss.kind == LayoutKind::MirrorBall ? 1e-2 : 2e-3;
+                if (getenv("ENVMAP_TEST_VERBOSE"))
+                    std::printf("[gather] %-52s flux %.1e const %.1e\n", pair.c_str(),
+                                r.relativeFluxDifference, e);
+                Worst& w = worst[kind];
+                if (r.relativeFluxDifference > w.flux)
+                    w.flux = r.relativeFluxDifference, w.fluxPair = pair;
+                if (e > w.constant) w.constant = e, w.constPair = pair;
+                EXPECT_LT(r.relativeFluxDifference, fluxBound) << pair;
+                EXPECT_LT(e, constBound) << pair;
+            }
+        }
+    }
+    for (const auto& [kind, w] : worst)
+        std::printf("[gather] 1/2x, 1x, 2x, %s: worst flux %.1e (%s), constant %.1e (%s)\n",
+                    kind.c_str(), w.flux, w.fluxPair.c_str(), w.constant, w.constPair.c_str());
+}
+
+TEST(ExactGather, ConvergesToABruteForceIntegralOfTheSourceTexels) {
+    // As the scatter's test, at 4x, 2x and 1:1 (the source's texels 1/4 to 1 output texel
+    // wide), for pairs that exercise every seam kind, against a brute force of the same
+    // limited piecewise-linear reconstruction (linearAt).
+    struct Pair {
+        LayoutSpec from, to;
+    };
+    const std::vector<Pair> pairs = {
+        {LayoutSpec::withSize(LayoutKind::LatLong, 64), LayoutSpec::withSize(LayoutKind::Cube, 16)},
+        {LayoutSpec::withSize(LayoutKind::LatLong, 32), LayoutSpec::withSize(LayoutKind::Cube, 16)},
+        {LayoutSpec::withSize(LayoutKind::Cube, 32, Convention::GL, CubeArrangement::HStrip),
+         LayoutSpec::withSize(LayoutKind::LatLong, 32)},
+        {LayoutSpec::withSize(LayoutKind::Cube, 32, Convention::GL, CubeArrangement::VCross),
+         LayoutSpec::withSize(LayoutKind::Cube, 16, Convention::GL, CubeArrangement::Grid3x2)},
+        {LayoutSpec::withSize(LayoutKind::Angular, 100),
+         LayoutSpec::withSize(LayoutKind::Cube, 16)},
+        {LayoutSpec::withSize(LayoutKind::LatLong, 64, Convention::OpenEXR),
+         LayoutSpec::withSize(LayoutKind::MirrorBall, 48)},
+        {LayoutSpec::withSize(LayoutKind::Octahedral, 64),
+         LayoutSpec::withSize(LayoutKind::Cube, 16, Convention::OpenEXR, CubeArrangement::OpenEXR)},
+        {LayoutSpec::withSize(LayoutKind::LatLong, 64),
+         LayoutSpec::withSize(LayoutKind::EqualAreaOctahedral, 48)},
+    };
+    for (const Pair& pr : pairs) {
+        auto from = makeLayout(pr.from), to = makeLayout(pr.to);
+        const Image src = noise(*from, 11);
+        const ResampleResult r = resample(src, *from, *to, exactFilter());
+        const Image b1 = bruteForceLinear(src, *from, *to, 48),
+                    b2 = bruteForceLinear(src, *from, *to, 96);
+        const double eExact = relRmse(r.image, b2, *to), eBrute = relRmse(b1, b2, *to);
+        std::printf("[gather] %-34s -> %-34s vs brute force 96: %.2e (brute 48: %.2e), flux %.1e\n",
+                    pr.from.describe().c_str(), pr.to.describe().c_str(), eExact, eBrute,
+                    r.relativeFluxDifference);
+        // (An octahedral source's folds are sub-texels, point-sampled: measured 0.66.)
+        const double bound = pr.from.kind == LayoutKind::Octahedral ? 0.75 : 0.6;
+        EXPECT_LT(eExact, bound * eBrute + 1e-6)
+            << pr.from.describe() << " -> " << pr.to.describe();
+    }
+}
+
+TEST(ExactGather, ReachesTheFloorOfAnExactIntegralAt2xAnd1to1) {
+    // As ReachesTheFloorOfAnExactIntegralAtEveryMinification, where the scatter declines:
+    // lat-long source texels of 0.70 and 1.41 degrees to 64-px faces (1.41 degrees at a
+    // face's centre). The default area filter is the mip-map filter at these ratios; its
+    // error is printed beside.
+    struct Ratio {
+        int sourceHeight, faceSize;
+        const char* name;
+    };
+    const Ratio ratios[] = {{256, 64, "2x"}, {128, 64, "1:1"}};
+    const std::pair<const char*, Environment> envs[] = {
+        {"disc", brightDisc()}, {"band", thinBand()}, {"lobes", vmfEnv()}};
+    for (const Ratio& rt : ratios) {
+        auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, rt.sourceHeight));
+        auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, rt.faceSize, Convention::GL,
+                                                  CubeArrangement::HCross));
+        const int samples = 8 * rt.sourceHeight / (2 * rt.faceSize) * 2;
+        for (const auto& [name, env] : envs) {
+            const Image src = rasterize(env, *from, 4), ref = rasterize(env, *to, 32);
+            const ResampleResult exact = resample(src, *from, *to, exactFilter());
+            const double eExact = relRmse(exact.image, ref, *to);
+            const double eFloor =
+                relRmse(bruteForceBox(src, *from, *to, samples, 384, 5.0f), ref, *to);
+            const double eArea = relRmse(resample(src, *from, *to).image, ref, *to);
+            std::printf(
+                "[floor] %-4s %-5s floor %.3e  exact %.3e (%.3fx)  area/fast %.3e (%.2fx)  "
+                "flux %.1e\n",
+                rt.name, name, eFloor, eExact, eExact / eFloor, eArea, eArea / eFloor,
+                exact.relativeFluxDifference);
+            EXPECT_LT(eExact, 1.02 * eFloor) << rt.name << " " << name;
+            EXPECT_LT(exact.relativeFluxDifference, 1e-6) << rt.name << " " << name;
+        }
+    }
+}
+
+TEST(ExactGather, MagnificationIsSmoothAndKeepsTheRange) {
+    // Magnifying 4x (more output texels than source ones), the gather integrates the
+    // limited piecewise-linear reconstruction: on smooth lobes no worse than bilinear point
+    // sampling (which reads the same texels), far better than the piecewise-constant
+    // source's own integral; on a bright disc every value stays within the source's range
+    // (the limiter: no overshoot, nothing negative), to within the footprints' weights
+    // (their density model: 8e-5 here).
+    auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 64));
+    auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 128));
+    const Image src = rasterize(vmfEnv(), *from, 8), ref = rasterize(vmfEnv(), *to, 8);
+    ResampleOptions bilinear;
+    bilinear.filter = Filter::Bilinear;
+    const ResampleResult exact = resample(src, *from, *to, exactFilter());
+    const double eExact = relRmse(exact.image, ref, *to);
+    const double eBilinear = relRmse(resample(src, *from, *to, bilinear).image, ref, *to);
+    const double eBox = relRmse(bruteForceBox(src, *from, *to, 8), ref, *to);
+    std::printf("[magnify] 4x: exact %.3e, bilinear %.3e, piecewise-constant %.3e, flux %.1e\n",
+                eExact, eBilinear, eBox, exact.relativeFluxDifference);
+    EXPECT_LE(eExact, eBilinear);
+    EXPECT_LT(exact.relativeFluxDifference, 1e-6);
+
+    const Image disc = rasterize(brightDisc(), *from, 4);
+    float lo = HUGE_VALF, hi = 0;
+    for (float v : disc.pixels) lo = std::min(lo, v), hi = std::max(hi, v);
+    const Image big = resample(disc, *from, *to, exactFilter()).image;
+    for (int j = 0; j < to->height(); ++j)
+        for (int i = 0; i < to->width(); ++i) {
+            if (!(to->texelSolidAngle(i, j) > 0)) continue;  // an empty cell of the cross
+            for (int c = 0; c < 3; ++c) {
+                EXPECT_GE(big.at(i, j)[c], lo * (1 - 2e-4f));
+                EXPECT_LE(big.at(i, j)[c], hi * (1 + 2e-4f));
+            }
+        }
+}
