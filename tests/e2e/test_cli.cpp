@@ -147,14 +147,22 @@ TEST(Cli, GraceProbeMatchesHdrShopCross) {
     const std::string probe = sharedPath("maps/debevec/grace_probe.hdr"),
                       cross = sharedPath("maps/debevec/grace_cross.hdr");
     WorkDir w;
+    double flux = 0;  // of the last conversion
     auto convert = [&](const std::string& preset, const std::string& out) {
-        CliRun r = run("to-cube " + probe + " " + w / out +
-                       " --from angular --arrangement vcross --size 256 --exposure 2" + preset);
+        CliRun r =
+            run("to-cube " + probe + " " + w / out +
+                " --from angular --arrangement vcross --size 256 --exposure 2 --json" + preset);
         EXPECT_EQ(r.code, 0) << r.err;
+        const auto pos = r.out.find("\"relative_flux_difference\": ");
+        EXPECT_NE(pos, std::string::npos);
+        if (pos != std::string::npos) flux = std::stod(r.out.substr(pos + 28));
         return readImage(w / out);
     };
-    Image ours = convert(" --convention hdrshop", "cross.hdr"),
-          physical = convert("", "cross_gl.hdr"), theirs = readImage(cross);
+    Image ours = convert(" --convention hdrshop", "cross.hdr");
+    const double areaFlux = flux;
+    Image physical = convert("", "cross_gl.hdr"), theirs = readImage(cross),
+          exact = convert(" --convention hdrshop --filter exact", "cross_exact.hdr");
+    const double exactFlux = flux;
     ASSERT_EQ(ours.width, theirs.width);
     ASSERT_EQ(ours.height, theirs.height);
     auto L = makeLayout(
@@ -166,10 +174,24 @@ TEST(Cli, GraceProbeMatchesHdrShopCross) {
     const double e = relRmse(ours, theirs, *L, &faces), t = toneRmse(ours, theirs, *L, &faces);
     const double eGl = relRmse(physical, theirs, *L, &faces),
                  tGl = toneRmse(physical, theirs, *L, &faces);
+    const double eExact = relRmse(exact, theirs, *L, &faces),
+                 tExact = toneRmse(exact, theirs, *L, &faces);
     std::printf(
         "[e2e] grace_probe (angular) -> vcross vs HDR Shop grace_cross: --convention hdrshop "
         "rel. RMSE %.4f, tone-mapped %.4f; default gl (mirror image) %.4f, %.4f\n",
         e, t, eGl, tGl);
+    // The probe is about 1:1 with the cross near the disc's centre (the +Z face): the
+    // mip-map filter takes one bilinear tap there; HDR Shop's tiles are the average of the
+    // bilinear reconstruction over each texel (0.3% from a 4x4-supersampled one on +Z); the
+    // exact filter integrates the texel's footprint over the sharper limited-linear
+    // reconstruction (8.9% from HDR Shop on +Z, 5.5% overall: the photograph's detail at
+    // one texel), and keeps the flux exact.
+    std::printf(
+        "[e2e] the same with --filter exact: rel. RMSE %.4f, tone-mapped %.4f; relative flux "
+        "difference %.1e (area filter %.1e)\n",
+        eExact, tExact, exactFlux, areaFlux);
+    EXPECT_LT(exactFlux, 1e-6);
+    EXPECT_LT(tExact, 0.01);
     EXPECT_LT(e, 0.05);
     EXPECT_LT(t, 0.01);
     EXPECT_GT(tGl, 10 * t);

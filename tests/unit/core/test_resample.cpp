@@ -796,3 +796,39 @@ TEST(ExactGather, MagnificationIsSmoothAndKeepsTheRange) {
             }
         }
 }
+
+TEST(ExactGather, BeatsTheMipMapFilterOnEveryFaceOfAProbeCross) {
+    // The Grace probe's geometry (angular 1000 -> 256-px vcross, as HDR Shop made its cross),
+    // scaled down 4x, on an environment with detail at the texel scale, against its exact
+    // texel averages: per face, the exact filter is closer than the mip-map filter (measured
+    // at full size: 4.2-6.3% against 5.3-7.8%).
+    Environment e;
+    e.smooth = [](Vec3 d, float* o) {
+        const double n = std::sin(75 * d.x) * std::sin(78 * d.y + 1) * std::sin(72 * d.z + 2);
+        o[0] = float(1 + 0.9 * n), o[1] = float(1 + 0.5 * d.x),
+        o[2] = float(std::exp(4 * (d.z - 1)));
+    };
+    auto from = makeLayout(LayoutSpec::withSize(LayoutKind::Angular, 250));
+    auto to = makeLayout(
+        LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::HDRShop, CubeArrangement::VCross));
+    const Image src = rasterize(e, *from, 4), ref = rasterize(e, *to, 8);
+    const Image area = resample(src, *from, *to).image;
+    const Image exact = resample(src, *from, *to, exactFilter()).image;
+    for (int f = 0; f < 6; ++f) {
+        double num[2] = {}, den = 0;
+        for (int j = 0; j < to->height(); ++j)
+            for (int i = 0; i < to->width(); ++i) {
+                if (to->chart({i + 0.5, j + 0.5}) != f) continue;
+                const double om = to->texelSolidAngle(i, j);
+                for (int c = 0; c < 3; ++c) {
+                    const double r = ref.at(i, j)[c];
+                    num[0] += om * (area.at(i, j)[c] - r) * (area.at(i, j)[c] - r);
+                    num[1] += om * (exact.at(i, j)[c] - r) * (exact.at(i, j)[c] - r);
+                    den += om * r * r;
+                }
+            }
+        const double eArea = std::sqrt(num[0] / den), eExact = std::sqrt(num[1] / den);
+        std::printf("[probe] face %d: area (mip-map) %.4f, exact %.4f\n", f, eArea, eExact);
+        EXPECT_LT(eExact, eArea) << "face " << f;
+    }
+}
