@@ -1229,8 +1229,56 @@ constexpr double kGatherExtent = 24.0;
 
 class AreaGather {
   public:
-    // Source texels' density model and gradients, kept for the texels recent rows touched
-    // (direct-mapped by texel index; one per thread, reused across its rows).
+    // A footprint edge: the output segment a -> b (chart c) and its image, points from
+    // start to end, each with its parameter along the edge (0..1) and whether the segment
+    // to the next point is resolved (straight to within kGatherSagitta, both ends valid).
+    // Every resolved segment carries its mapped midpoint, so the points come in triples
+    // (start, midpoint, end) through which each piece of the edge is a parabola.
+    struct EdgeLine {
+        static constexpr int kMax = (2 << kEdgeDepth) + 1;
+        Vec2 a, b;
+        int c = 0;
+        int n = 0;
+        Vertex v[kMax];
+        double t[kMax];
+        bool ok[kMax];
+        bool resolved() const {
+            for (int k = 0; k + 1 < n; ++k)
+                if (!ok[k]) return false;
+            return true;
+        }
+        void add(const Vertex& x, double tx, bool okx) { v[n] = x, t[n] = tx, ok[n] = okx, ++n; }
+    };
+
+    // One row's horizontal edges, packed (most have 3 points).
+    struct EdgeRow {
+        std::vector<int> start;
+        std::vector<Vertex> v;
+        std::vector<double> t;
+        std::vector<char> ok;
+        std::vector<Vec2> ends;
+        std::vector<int> chart;
+        void clear() {
+            start.assign(1, 0), v.clear(), t.clear(), ok.clear(), ends.clear(), chart.clear();
+        }
+        void push(const EdgeLine& e) {
+            v.insert(v.end(), e.v, e.v + e.n), t.insert(t.end(), e.t, e.t + e.n);
+            ok.insert(ok.end(), e.ok, e.ok + e.n);
+            ends.push_back(e.a), ends.push_back(e.b), chart.push_back(e.c);
+            start.push_back(static_cast<int>(v.size()));
+        }
+        void get(int x, EdgeLine* e) const {
+            const int s0 = start[x];
+            e->n = start[x + 1] - s0;
+            for (int k = 0; k < e->n; ++k)
+                e->v[k] = v[s0 + k], e->t[k] = t[s0 + k], e->ok[k] = ok[s0 + k];
+            e->a = ends[2 * x], e->b = ends[2 * x + 1], e->c = chart[x];
+        }
+    };
+
+    // One thread's working memory, reused across its rows: source texels' density model
+    // and gradients for the texels recent rows touched (direct-mapped by texel index), and
+    // the row buffers.
     struct Cache {
         static constexpr size_t kSlots = 1 << 16;
         explicit Cache(int nc)
@@ -1238,6 +1286,8 @@ class AreaGather {
         size_t stride;
         std::vector<long long> key;
         std::vector<double> values;  // rho, gx, gy, then the gradient (x, y per channel)
+        std::vector<Vertex> top, bottom;
+        EdgeRow topEdges, bottomEdges;
     };
 
     // `linear`: the piecewise-linear reconstruction (else piecewise constant).
@@ -1278,8 +1328,9 @@ class AreaGather {
         // Per row: its top and bottom grid points (each with the chart of the texel to its
         // right, the last with its left neighbour's) and edges; its vertical edges are
         // made texel by texel, the right one becoming the next texel's left.
-        std::vector<Vertex> top(ow_ + 1), bottom(ow_ + 1);
-        EdgeRow topEdges, bottomEdges;
+        std::vector<Vertex>&top = cache.top, &bottom = cache.bottom;
+        top.resize(ow_ + 1), bottom.resize(ow_ + 1);
+        EdgeRow &topEdges = cache.topEdges, &bottomEdges = cache.bottomEdges;
         bool haveBottom = false;
         for (int j = j0; j < j1; ++j) {
             to_.rowSolidAngles(j, om.data());
@@ -1337,53 +1388,6 @@ class AreaGather {
     }
 
   private:
-    // A footprint edge: the output segment a -> b (chart c) and its image, points from
-    // start to end, each with its parameter along the edge (0..1) and whether the segment
-    // to the next point is resolved (straight to within kGatherSagitta, both ends valid).
-    // Every resolved segment carries its mapped midpoint, so the points come in triples
-    // (start, midpoint, end) through which each piece of the edge is a parabola.
-    struct EdgeLine {
-        static constexpr int kMax = (2 << kEdgeDepth) + 1;
-        Vec2 a, b;
-        int c = 0;
-        int n = 0;
-        Vertex v[kMax];
-        double t[kMax];
-        bool ok[kMax];
-        bool resolved() const {
-            for (int k = 0; k + 1 < n; ++k)
-                if (!ok[k]) return false;
-            return true;
-        }
-        void add(const Vertex& x, double tx, bool okx) { v[n] = x, t[n] = tx, ok[n] = okx, ++n; }
-    };
-
-    // One row's horizontal edges, packed (most have 3 points).
-    struct EdgeRow {
-        std::vector<int> start;
-        std::vector<Vertex> v;
-        std::vector<double> t;
-        std::vector<char> ok;
-        std::vector<Vec2> ends;
-        std::vector<int> chart;
-        void clear() {
-            start.assign(1, 0), v.clear(), t.clear(), ok.clear(), ends.clear(), chart.clear();
-        }
-        void push(const EdgeLine& e) {
-            v.insert(v.end(), e.v, e.v + e.n), t.insert(t.end(), e.t, e.t + e.n);
-            ok.insert(ok.end(), e.ok, e.ok + e.n);
-            ends.push_back(e.a), ends.push_back(e.b), chart.push_back(e.c);
-            start.push_back(static_cast<int>(v.size()));
-        }
-        void get(int x, EdgeLine* e) const {
-            const int s0 = start[x];
-            e->n = start[x + 1] - s0;
-            for (int k = 0; k < e->n; ++k)
-                e->v[k] = v[s0 + k], e->t[k] = t[s0 + k], e->ok[k] = ok[s0 + k];
-            e->a = ends[2 * x], e->b = ends[2 * x + 1], e->c = chart[x];
-        }
-    };
-
     static Vertex invalid() {
         Vertex v;
         v.d = {0, 0, 0};
