@@ -37,6 +37,7 @@ floor=$(cat "$work/last")
 measure "envmap to-cube 4096x2048 -> six 1024 faces (area, zip)" "$envmap" to-cube "$work/ll4096.exr" "$work/out_{face}.exr" --size 1024 --arrangement faces --format float --compression zip
 cube=$(cat "$work/last")
 measure "envmap to-cube ... --compression zips" "$envmap" to-cube "$work/ll4096.exr" "$work/out_{face}.exr" --size 1024 --arrangement faces --format float --compression zips
+measure "envmap to-cube ... --filter exact (gathered, 1:1)" "$envmap" to-cube "$work/ll4096.exr" "$work/out_{face}.exr" --size 1024 --arrangement faces --format float --filter exact
 measure "envmap to-cube ... --filter bilinear" "$envmap" to-cube "$work/ll4096.exr" "$work/out_{face}.exr" --size 1024 --arrangement faces --format float --filter bilinear
 measure "envmap to-latlong cube 1024 -> 4096x2048 (area)" "$envmap" to-latlong "$work/cube1024.exr" "$work/out.exr" --width 4096 --format float
 measure "envmap to-cube angular 1000 -> 1024 faces (area)" "$envmap" to-cube "$work/probe1000.exr" "$work/out_{face}.exr" --size 1024 --arrangement faces --format float

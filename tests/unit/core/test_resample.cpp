@@ -294,14 +294,19 @@ TEST(Resample, BitIdenticalForAnyThreadCount) {
     auto from = makeLayout(LayoutSpec::withSize(LayoutKind::Angular, 200));
     Image src = rasterize(env, *from, 2);
     auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 40));
-    ResampleOptions o1, o2, o3;
-    o1.threads = 1, o2.threads = 2, o3.threads = 5;
-    auto a = resample(src, *from, *to, o1), b = resample(src, *from, *to, o2),
-         c = resample(src, *from, *to, o3);
-    ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());
-    EXPECT_EQ(0, std::memcmp(a.image.pixels.data(), b.image.pixels.data(), a.image.bytes()));
-    EXPECT_EQ(0, std::memcmp(a.image.pixels.data(), c.image.pixels.data(), a.image.bytes()));
-    EXPECT_EQ(a.fluxOut, c.fluxOut);
+    for (Filter f : {Filter::Area, Filter::Exact}) {  // (angular 200 -> 40: the gather)
+        ResampleOptions o1, o2, o3;
+        o1.threads = 1, o2.threads = 2, o3.threads = 5;
+        o1.filter = o2.filter = o3.filter = f;
+        auto a = resample(src, *from, *to, o1), b = resample(src, *from, *to, o2),
+             c = resample(src, *from, *to, o3);
+        ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());
+        EXPECT_EQ(0, std::memcmp(a.image.pixels.data(), b.image.pixels.data(), a.image.bytes()))
+            << filterName(f);
+        EXPECT_EQ(0, std::memcmp(a.image.pixels.data(), c.image.pixels.data(), a.image.bytes()))
+            << filterName(f);
+        EXPECT_EQ(a.fluxOut, c.fluxOut) << filterName(f);
+    }
 }
 
 TEST(Resample, HdrValuesAreNeverClamped) {
