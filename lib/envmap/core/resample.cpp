@@ -668,6 +668,7 @@ class TexelGrid {
             if (!small(e[s], maxExtent) || !L_.chartRect(seen[s], &r[0], &r[1], &r[2], &r[3]))
                 return false;
         }
+        if (ns == 0) return false;
         if (orientation) *orientation = signedArea(e[0]) < 0 ? -1.0 : 1.0;
         for (int s = 0; s < ns; ++s) clipToCells(e[s], seen[s], rect[s], emit);
         return true;
@@ -728,14 +729,13 @@ class TexelGrid {
     template <typename Emit>
     void clipToCells(const Polygon& q0, int ch, const double* rect, const Emit& emit) const {
         Polygon buf[3];
-        Polygon* q = &buf[0];
+        const Polygon* q = &q0;
         if (rect) {
             clipAxis(q0, 0, rect[0], false, &buf[1]), clipAxis(buf[1], 0, rect[2], true, &buf[0]);
             clipAxis(buf[0], 1, rect[1], false, &buf[1]),
                 clipAxis(buf[1], 1, rect[3], true, &buf[0]);
+            q = &buf[0];
             if (q->n < 3) return;
-        } else {
-            q->copy(q0);
         }
         double xmin = q->v[0].x, xmax = xmin, ymin = q->v[0].y, ymax = ymin;
         for (int k = 1; k < q->n; ++k)
@@ -766,20 +766,51 @@ class TexelGrid {
                       {(all * mAll.x - lo * mLo.x) / hi, (all * mAll.y - lo * mLo.y) / hi});
             return;
         }
-        Polygon* rest = q;
+        if (ix1 == ix0 + 1 && iy1 == iy0 + 1) {
+            // One line each way (most footprints at 1:1): the left part, the top part and
+            // their common part, the other three cells by difference of area moments.
+            Polygon corner;
+            clipAxis(*q, 0, ix1, true, &buf[1]);
+            clipAxis(*q, 1, iy1, true, &buf[2]);
+            clipAxis(buf[1], 1, iy1, true, &corner);
+            struct Moment {
+                double a = 0, x = 0, y = 0;  // area and area x centroid
+            };
+            auto moment = [](const Polygon& p) {
+                Moment r;
+                Vec2 m;
+                if (p.n >= 3 && (r.a = polygonArea(p, &m)) > 0) r.x = r.a * m.x, r.y = r.a * m.y;
+                return r;
+            };
+            const Moment all = moment(*q), left = moment(buf[1]), top = moment(buf[2]),
+                         tl = moment(corner);
+            const Moment cells[4] = {tl,
+                                     {top.a - tl.a, top.x - tl.x, top.y - tl.y},
+                                     {left.a - tl.a, left.x - tl.x, left.y - tl.y},
+                                     {all.a - left.a - top.a + tl.a, all.x - left.x - top.x + tl.x,
+                                      all.y - left.y - top.y + tl.y}};
+            for (int k = 0; k < 4; ++k)
+                if (cells[k].a > 1e-12 * all.a)
+                    piece(ix0 + (k & 1), iy0 + (k >> 1), cells[k].a,
+                          {cells[k].x / cells[k].a, cells[k].y / cells[k].a});
+            return;
+        }
+        const Polygon* rest = q;
         Polygon* spare = &buf[1];
         for (int ix = ix0; ix <= ix1 && rest->n >= 3; ++ix) {
-            Polygon* col = rest;
+            const Polygon* col = rest;
             if (ix < ix1) {
                 clipAxis(*rest, 0, ix + 1.0, true, &buf[2]);
                 clipAxis(*rest, 0, ix + 1.0, false, spare);
-                std::swap(rest, spare);
+                // (the strip's rest moves to the buffer not being read)
+                Polygon* next = spare == &buf[1] ? &buf[0] : &buf[1];
+                rest = spare, spare = next;
                 col = &buf[2];
             }
             Polygon cellBuf, rowBuf[2];
-            Polygon* colRest = col;
+            const Polygon* colRest = col;
             for (int iy = iy0; iy <= iy1 && colRest->n >= 3; ++iy) {
-                Polygon* cell = colRest;
+                const Polygon* cell = colRest;
                 if (iy < iy1) {
                     Polygon* next = colRest == &rowBuf[0] ? &rowBuf[1] : &rowBuf[0];
                     clipAxis(*colRest, 1, iy + 1.0, true, &cellBuf);
