@@ -6,8 +6,10 @@
 //            lookups (lookup.h) the same as fast;
 //   exact    the exact area integral at every ratio: as area when minifying that much,
 //            else each output texel's footprint clipped against the source's texels
-//            (resample.cpp, "gathering"), flux conserved to rounding. Several times
-//            slower than fast at 1:1. In camera lookups the same as fast;
+//            (resample.cpp, "gathering"), flux conserved to rounding except at folds
+//            and rims. About ten times slower than fast at 1:1. A source holding NaN or
+//            infinity takes the fast path (both exact filters). In camera lookups the
+//            same as fast;
 //   fast     box over the output texel's solid angle, approximately: stratified samples
 //            over the texel, each weighted by the output's solid-angle density, read from
 //            the pyramid level whose texels match the sample spacing (a mip-map filter);

@@ -622,14 +622,15 @@ Image bruteForceLinear(const Image& src, const Layout& from, const Layout& to, i
 }
 }  // namespace
 
-TEST(ExactGather, ConservesFluxForEveryPairAtEveryRatio) {
-    // Every pair of the layout variants, the source at half, the same and twice the output's
-    // resolution. Where every footprint is a polygon of the source the flux is exact to
-    // rounding; the sub-texels that are point-sampled (kGatherMaxDepth) where it is not
-    // move a little: at octahedral folds, the mirror ball's rim (one direction), disc rims
-    // and lat-long poles seen from a finer output. Bounds per kind, just above the measured
-    // worst (printed with ENVMAP_TEST_VERBOSE=1). A constant channel shows how exactly the
-    // footprints' shares are placed.
+namespace {
+// Every pair of the layout variants, the source at `scale` halves of the comparable size.
+// Where every footprint is a polygon of the source the flux is exact to rounding; the
+// sub-texels that are point-sampled (kGatherMaxDepth) where it is not move a little: at
+// octahedral folds, the mirror ball's rim (one direction), disc rims and lat-long poles seen
+// from a finer output. Bounds per kind, just above the measured worst (printed with
+// ENVMAP_TEST_VERBOSE=1). A constant channel shows how exactly the footprints' shares are
+// placed.
+void expectFluxForEveryPair(int scale) {
     Environment rough;  // two rough channels, a soft one and a constant
     rough.channels = 4;
     rough.smooth = [](Vec3 d, float* o) {
@@ -644,52 +645,61 @@ TEST(ExactGather, ConservesFluxForEveryPairAtEveryRatio) {
         std::string fluxPair, constPair;
     };
     std::map<std::string, Worst> worst;
-    for (const int scale : {1, 2, 4}) {  // source size in halves of the comparable size
-        for (const LayoutSpec& s0 : comparableSpecs()) {
-            const LayoutSpec ss =
-                LayoutSpec::withSize(s0.kind, scale * s0.size() / 2, s0.convention, s0.arrangement);
-            auto from = makeLayout(ss);
-            const Image src = rasterize(rough, *from, 1);
-            for (const LayoutSpec& ds : comparableSpecs()) {
-                auto to = makeLayout(ds);
-                const ResampleResult r = resample(src, *from, *to, exactFilter());
-                double num = 0, den = 0;
-                std::vector<double> om(to->width());
-                for (int j = 0; j < to->height(); ++j) {
-                    to->rowSolidAngles(j, om.data());
-                    for (int i = 0; i < to->width(); ++i) {
-                        const double e = r.image.at(i, j)[3] - 1.0;
-                        num += om[i] * e * e, den += om[i];
-                    }
+    for (const LayoutSpec& s0 : comparableSpecs()) {
+        const LayoutSpec ss =
+            LayoutSpec::withSize(s0.kind, scale * s0.size() / 2, s0.convention, s0.arrangement);
+        auto from = makeLayout(ss);
+        const Image src = rasterize(rough, *from, 1);
+        for (const LayoutSpec& ds : comparableSpecs()) {
+            auto to = makeLayout(ds);
+            const ResampleResult r = resample(src, *from, *to, exactFilter());
+            double num = 0, den = 0;
+            std::vector<double> om(to->width());
+            for (int j = 0; j < to->height(); ++j) {
+                to->rowSolidAngles(j, om.data());
+                for (int i = 0; i < to->width(); ++i) {
+                    const double e = r.image.at(i, j)[3] - 1.0;
+                    num += om[i] * e * e, den += om[i];
                 }
-                const double e = std::sqrt(num / den);
-                const std::string pair = ss.describe() + " -> " + ds.describe();
-                // Measured worst: 6.9e-5 and 7.4e-3 from a mirror ball; 3.0e-5 and 1.2e-3
-                // from or to a folded square; otherwise 2.4e-6 and 3e-4 (disc rims, poles
-                // magnified), 1e-9 where no footprint is split.
-                const char* kind = ss.kind == LayoutKind::MirrorBall ? "from a mirror ball"
-                                   : folded(ss.kind) || folded(ds.kind)
-                                       ? "from or to an octahedral square"
-                                       : "the others";
-                const double fluxBound = ss.kind == LayoutKind::MirrorBall    ? 1.5e-4
-                                         : folded(ss.kind) || folded(ds.kind) ? 5e-5
-                                                                              : 4e-6;
-                const double constBound = ss.kind == LayoutKind::MirrorBall ? 1e-2 : 2e-3;
-                if (getenv("ENVMAP_TEST_VERBOSE"))
-                    std::printf("[gather] %-52s flux %.1e const %.1e\n", pair.c_str(),
-                                r.relativeFluxDifference, e);
-                Worst& w = worst[kind];
-                if (r.relativeFluxDifference > w.flux)
-                    w.flux = r.relativeFluxDifference, w.fluxPair = pair;
-                if (e > w.constant) w.constant = e, w.constPair = pair;
-                EXPECT_LT(r.relativeFluxDifference, fluxBound) << pair;
-                EXPECT_LT(e, constBound) << pair;
             }
+            const double e = std::sqrt(num / den);
+            const std::string pair = ss.describe() + " -> " + ds.describe();
+            // Measured worst over the three source sizes: 6.9e-5 and 7.4e-3 from a mirror
+            // ball; 3.2e-5 and 1.4e-3 from or to a folded square; otherwise 2.6e-6 and 3e-4
+            // (disc rims, poles magnified), 1e-9 where no footprint is split.
+            const bool mirror = ss.kind == LayoutKind::MirrorBall;
+            const bool fold = folded(ss.kind) || folded(ds.kind);
+            const char* kind = mirror ? "from a mirror ball"
+                               : fold ? "from or to an octahedral square"
+                                      : "the others";
+            const double fluxBound = mirror ? 1.5e-4 : fold ? 5e-5 : 4e-6;
+            const double constBound = mirror ? 1e-2 : 2e-3;
+            if (getenv("ENVMAP_TEST_VERBOSE"))
+                std::printf("[gather] %-52s flux %.1e const %.1e\n", pair.c_str(),
+                            r.relativeFluxDifference, e);
+            Worst& w = worst[kind];
+            if (r.relativeFluxDifference > w.flux)
+                w.flux = r.relativeFluxDifference, w.fluxPair = pair;
+            if (e > w.constant) w.constant = e, w.constPair = pair;
+            EXPECT_LT(r.relativeFluxDifference, fluxBound) << pair;
+            EXPECT_LT(e, constBound) << pair;
         }
     }
     for (const auto& [kind, w] : worst)
-        std::printf("[gather] 1/2x, 1x, 2x, %s: worst flux %.1e (%s), constant %.1e (%s)\n",
+        std::printf("[gather] source %dx/2, %s: worst flux %.1e (%s), constant %.1e (%s)\n", scale,
                     kind.c_str(), w.flux, w.fluxPair.c_str(), w.constant, w.constPair.c_str());
+}
+}  // namespace
+
+// (Three tests, one per source size, to stay within the per-test timeout under ASan.)
+TEST(ExactGather, ConservesFluxForEveryPairFromAHalfSizeSource) {
+    expectFluxForEveryPair(1);
+}
+TEST(ExactGather, ConservesFluxForEveryPairFromASameSizeSource) {
+    expectFluxForEveryPair(2);
+}
+TEST(ExactGather, ConservesFluxForEveryPairFromADoubleSizeSource) {
+    expectFluxForEveryPair(4);
 }
 
 TEST(ExactGather, ConvergesToABruteForceIntegralOfTheSourceTexels) {
