@@ -664,7 +664,7 @@ void expectFluxForEveryPair(int scale) {
             }
             const double e = std::sqrt(num / den);
             const std::string pair = ss.describe() + " -> " + ds.describe();
-            // Measured worst over the three source sizes: 6.9e-5 and 7.4e-3 from a mirror
+            // Measured worst over the three source sizes: 6.3e-5 and 7.0e-3 from a mirror
             // ball; 3.2e-5 and 1.4e-3 from or to a folded square; otherwise 2.6e-6 and 3e-4
             // (disc rims, poles magnified), 1e-9 where no footprint is split.
             const bool mirror = ss.kind == LayoutKind::MirrorBall;
