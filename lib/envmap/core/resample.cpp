@@ -1321,15 +1321,8 @@ class AreaGather {
         EdgeRow topEdges, bottomEdges;
     };
 
-    // `linear`: the piecewise-linear reconstruction (else piecewise constant).
-    AreaGather(const Image& src, const Layout& from, const Layout& to, bool linear)
-        : src_(src),
-          from_(from),
-          to_(to),
-          grid_(from),
-          nc_(src.channels),
-          ow_(to.width()),
-          linear_(linear) {
+    AreaGather(const Image& src, const Layout& from, const Layout& to)
+        : src_(src), from_(from), to_(to), grid_(from), nc_(src.channels), ow_(to.width()) {
         const LayoutKind fk = from.spec().kind, tk = to.spec().kind;
         maybePartial_ = from.spec().edgeSampled() || fk == LayoutKind::Angular ||
                         fk == LayoutKind::MirrorBall || fk == LayoutKind::Paraboloid;
@@ -1621,7 +1614,7 @@ class AreaGather {
         const int i = std::clamp(static_cast<int>(std::floor(p.x)), 0, from_.width() - 1);
         const int j = std::clamp(static_cast<int>(std::floor(p.y)), 0, from_.height() - 1);
         const float* v = src_.at(i, j);
-        const bool linear = linear_ && !(maybePartial_ && from_.texelPartial(i, j));
+        const bool linear = !(maybePartial_ && from_.texelPartial(i, j));
         const double* g = linear ? model(i, j, from_.chart(p), cache) + 3 : nullptr;
         for (int k = 0; k < nc_; ++k)
             sum[k] += w * (v[k] +
@@ -1637,20 +1630,14 @@ class AreaGather {
             for (int k = 0; k < nc_; ++k) sum[k] += v[k] * w;
             return;
         }
-        const bool whole = area > 1 - 1e-9;  // no slope or gradient term
+        if (area > 1 - 1e-9) {  // the whole texel: its solid angle, no slope or gradient term
+            const double w = rowRho_.empty() ? model(i, j, ch, cache)[0] : rowRho_[j];
+            for (int k = 0; k < nc_; ++k) sum[k] += v[k] * w;
+            return;
+        }
         const double dx = m.x - i - 0.5, dy = m.y - j - 0.5;
-        if (!linear_ && !rowRho_.empty()) {  // lat-long: the density from the row tables
-            const double w = whole ? rowRho_[j] : area * (rowRho_[j] + rowSlope_[j] * dy);
-            for (int k = 0; k < nc_; ++k) sum[k] += v[k] * w;
-            return;
-        }
         const double* md = model(i, j, ch, cache);
-        const double w = whole ? md[0] : area * (md[0] + md[1] * dx + md[2] * dy);
-        if (!linear_ || whole) {
-            for (int k = 0; k < nc_; ++k) sum[k] += v[k] * w;
-            return;
-        }
-        const double wg = area * md[0];
+        const double w = area * (md[0] + md[1] * dx + md[2] * dy), wg = area * md[0];
         const double* g = md + 3;
         for (int k = 0; k < nc_; ++k) sum[k] += v[k] * w + wg * (g[2 * k] * dx + g[2 * k + 1] * dy);
     }
@@ -1674,7 +1661,7 @@ class AreaGather {
             md[2] =
                 2 * (from_.areaElement({c.x, c.y + 0.25}) - from_.areaElement({c.x, c.y - 0.25}));
         }
-        if (linear_) gradient(i, j, ch, src_.at(i, j), md + 3);
+        gradient(i, j, ch, src_.at(i, j), md + 3);
         return md;
     }
 
@@ -1716,7 +1703,6 @@ class AreaGather {
     const Layout& to_;
     const TexelGrid grid_;
     const int nc_, ow_;
-    const bool linear_;
     bool maybePartial_ = false, outMultiChart_ = false, outMaybePartial_ = false;
     std::vector<double> rowRho_, rowSlope_;
 };
@@ -1749,12 +1735,9 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
     std::vector<float> rowMax(static_cast<size_t>(src.height) * nc, 0.0f);
     std::vector<double> rowSums(static_cast<size_t>(src.height) * nc, 0.0);
     std::atomic<bool> finite{true};
-    std::atomic<size_t> validIn{0};
     parallelFor(src.height, threads, [&](int j) {
         std::vector<double> om(src.width);
         from.rowSolidAngles(j, om.data());
-        validIn += static_cast<size_t>(
-            std::count_if(om.begin(), om.end(), [](double x) { return x > 0; }));
         const float* row = src.at(0, j);
         size_t bad = 0;
         rowFlux(row, om.data(), src.width, nc, rowSums.data() + static_cast<size_t>(j) * nc, &bad);
@@ -1781,7 +1764,7 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
     if (maxThreads < 1) {
         // Too little memory for the scatter's sums (the source is not many times finer
         // than the output): gather, one output row at a time.
-        const AreaGather ag(src, from, to, true);
+        const AreaGather ag(src, from, to);
         const int blockRows = 8, blocks = (to.height() + blockRows - 1) / blockRows;
         std::atomic<int> next{0};
         parallelFor(threads, threads, [&](int) {
