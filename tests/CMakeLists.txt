@@ -20,7 +20,9 @@ function(envmap_unit_test name src)
   target_link_libraries(${name} PRIVATE envmap_test_support GTest::gtest_main OpenEXR::OpenEXR)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
   target_precompile_headers(${name} REUSE_FROM envmap_test_support)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # 600 s: the exact area filters' every-pair tests take up to 291 s under ASan with two
+  # running at once (100-200 s alone).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 # unit/<layer>/test_<module>.cpp, as lib/envmap/<layer>/<module>.cpp
