@@ -1221,17 +1221,18 @@ class ExactArea {
 //
 // The footprint is the polygon of the texel's edges mapped into the source, each edge a
 // polyline through its mapped corners and midpoint, bisected further where a segment's
-// mapped midpoint lies more than kGatherSagitta from its chord (up to 16 segments). An
-// edge's polyline depends on the edge alone, so neighbouring texels share it and their
+// mapped midpoint lies more than kGatherSagitta from its chord (up to 8 segments, each with
+// its midpoint), and each (start, midpoint, end) read as a parabola (bulge). An edge's
+// polyline depends on the edge alone, so neighbouring texels share it and their
 // footprints tile the source exactly: the pieces of one source texel sum to its whole
 // area, and with a density whose mean over the texel is Omega_s the flux is conserved to
 // rounding. A footprint around a lat-long pole is the cap between its outline and the
 // pole's line. Where an edge cannot be resolved (it crosses an octahedral fold, a disc rim
 // or the valid region's edge) the texel is split into 2x2 sub-texels, whose outer edges are
-// the halves of its own (the neighbours' polylines still), recursively to kMaxDepth; a
-// sub-texel still unresolved there is point-sampled at its centre with its own solid angle.
-// Those sub-texels, near singular points and in partial output texels, are the only place
-// where the flux is not exact.
+// the halves of its own (the neighbours' polylines still), recursively to kGatherMaxDepth;
+// a sub-texel still unresolved there is point-sampled at its centre with its own solid
+// angle (times its valid fraction at a rim). Those sub-texels, near singular points and in
+// partial output texels, are the only place where the flux is not exact.
 //
 // Reconstruction: piecewise linear in source pixels, mean-preserving (Jones 1999, second
 // order): L(x) = L_s + g_s . (x - c_s) over texel s, g_s the central differences of its
@@ -1246,8 +1247,9 @@ class ExactArea {
 // the thread count.
 
 // Largest distance (source pixels) between a footprint segment's mapped midpoint and its
-// chord before the segment is bisected. With the midpoint always a vertex, misplaced area
-// is about a quarter of this per pixel of edge: 1e-3, the scatter's kMaxBow.
+// chord before the segment is bisected. The midpoint is a vertex and the segment read as
+// the parabola through the three points, so what is misplaced is of higher order (the
+// lat-long -> cube constant comes back to 5e-6; 1.3e-4 with chords alone).
 constexpr double kGatherSagitta = 4e-3;
 // Bisections of one footprint edge (8 segments, 17 points with their midpoints).
 constexpr int kEdgeDepth = 3;
