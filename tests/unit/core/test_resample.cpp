@@ -486,47 +486,52 @@ Environment thinBand() {  // a 0.8-degree band of radiance 40 along a tilted gre
 }
 }  // namespace
 
-TEST(ExactArea, ReachesTheFloorOfAnExactIntegralAtEveryMinification) {
-    // Against exact texel averages of each environment (32 x 32 points per output texel),
-    // the area filter's error must be that of an exact integral of the same source: the
-    // floor, here the brute force of ConvergesToABruteForceIntegralOfTheSourceTexels at 4
-    // points per source texel side, and 384 per output texel side where the source is
-    // bright (the disc and band converge slowly). The mip-map filter's error is printed
-    // beside it.
-    struct Ratio {
-        int sourceHeight, faceSize;
-        const char* name;
-    };
-    // (lat-long height, cube face): source texels of 0.18, 0.35, 0.70 degrees, output
-    // texels of 5.6 and 2.8 degrees at a face's centre.
-    const Ratio ratios[] = {{1024, 16, "32x"}, {512, 32, "8x"}, {256, 32, "4x"}};
+namespace {
+struct FloorRatio {
+    int sourceHeight, faceSize;  // lat-long height, hcross face
+    const char* name;
+};
+
+// Lat-long to an hcross at each ratio, for a bright disc, a thin band and smooth lobes,
+// against exact texel averages (32 x 32 points per output texel): `tested`'s error must
+// be under 1.02x the floor, the error of a brute-force exact integral of the same source
+// (bruteForceBox, `perTexel` points per source texel side, 384 per output texel side where
+// the source is bright: the disc and band converge slowly), and its flux within 1e-6.
+// `other`'s error is printed beside. (Both integrals read the same source; its own
+// quadrature, 4 x 4 points per texel, only sets how close the floor is to the truth.)
+void expectAtTheFloor(const std::vector<FloorRatio>& ratios, int perTexel,
+                      const ResampleOptions& tested, const ResampleOptions& other) {
     const std::pair<const char*, Environment> envs[] = {
         {"disc", brightDisc()}, {"band", thinBand()}, {"lobes", vmfEnv()}};
-    for (const Ratio& rt : ratios) {
+    for (const FloorRatio& rt : ratios) {
         auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, rt.sourceHeight));
         auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, rt.faceSize, Convention::GL,
                                                   CubeArrangement::HCross));
-        const int samples = 4 * rt.sourceHeight / (2 * rt.faceSize) * 2;
+        const int samples = perTexel * rt.sourceHeight / (2 * rt.faceSize) * 2;
         for (const auto& [name, env] : envs) {
-            // (Both integrals read the same source; its own quadrature, 4 x 4 points per
-            // texel, only sets how close the floor is to the truth.)
             const Image src = rasterize(env, *from, 4), ref = rasterize(env, *to, 32);
-            ResampleOptions fast;
-            fast.filter = Filter::Fast;
-            const ResampleResult area = resample(src, *from, *to);
-            const double eArea = relRmse(area.image, ref, *to);
+            const ResampleResult r = resample(src, *from, *to, tested);
+            const double e = relRmse(r.image, ref, *to);
             const double eFloor =
                 relRmse(bruteForceBox(src, *from, *to, samples, 384, 5.0f), ref, *to);
-            const double eFast = relRmse(resample(src, *from, *to, fast).image, ref, *to);
+            const double eOther = relRmse(resample(src, *from, *to, other).image, ref, *to);
             std::printf(
-                "[floor] %-4s %-5s floor %.3e  area %.3e (%.3fx)  fast %.3e (%.2fx)  "
-                "flux %.1e\n",
-                rt.name, name, eFloor, eArea, eArea / eFloor, eFast, eFast / eFloor,
-                area.relativeFluxDifference);
-            EXPECT_LT(eArea, 1.02 * eFloor) << rt.name << " " << name;
-            EXPECT_LT(area.relativeFluxDifference, 1e-6) << rt.name << " " << name;
+                "[floor] %-4s %-5s floor %.3e  %s %.3e (%.3fx)  %s %.3e (%.2fx)  flux %.1e\n",
+                rt.name, name, eFloor, filterName(tested.filter), e, e / eFloor,
+                filterName(other.filter), eOther, eOther / eFloor, r.relativeFluxDifference);
+            EXPECT_LT(e, 1.02 * eFloor) << rt.name << " " << name;
+            EXPECT_LT(r.relativeFluxDifference, 1e-6) << rt.name << " " << name;
         }
     }
+}
+}  // namespace
+
+TEST(ExactArea, ReachesTheFloorOfAnExactIntegralAtEveryMinification) {
+    // The area filter (the scatter), the mip-map filter beside it. Source texels of 0.18,
+    // 0.35, 0.70 degrees, output texels of 5.6 and 2.8 degrees at a face's centre.
+    ResampleOptions area, fast;
+    fast.filter = Filter::Fast;
+    expectAtTheFloor({{1024, 16, "32x"}, {512, 32, "8x"}, {256, 32, "4x"}}, 4, area, fast);
 }
 
 TEST(ExactArea, MagnificationStaysSmooth) {
@@ -576,7 +581,7 @@ float linearAt(const Image& src, const Layout& L, Vec2 p, int c) {
         *out = src.at(x, y)[c];
         return true;
     };
-    double n[4];
+    double n[4] = {};
     const bool has[4] = {at(i - 1, j, &n[0]), at(i + 1, j, &n[1]), at(i, j - 1, &n[2]),
                          at(i, j + 1, &n[3])};
     double lo = v, hi = v, g[2];
@@ -743,38 +748,10 @@ TEST(ExactGather, ConvergesToABruteForceIntegralOfTheSourceTexels) {
 }
 
 TEST(ExactGather, ReachesTheFloorOfAnExactIntegralAt2xAnd1to1) {
-    // As ReachesTheFloorOfAnExactIntegralAtEveryMinification, where the scatter declines:
-    // lat-long source texels of 0.70 and 1.41 degrees to 64-px faces (1.41 degrees at a
-    // face's centre). The default area filter is the mip-map filter at these ratios; its
-    // error is printed beside.
-    struct Ratio {
-        int sourceHeight, faceSize;
-        const char* name;
-    };
-    const Ratio ratios[] = {{256, 64, "2x"}, {128, 64, "1:1"}};
-    const std::pair<const char*, Environment> envs[] = {
-        {"disc", brightDisc()}, {"band", thinBand()}, {"lobes", vmfEnv()}};
-    for (const Ratio& rt : ratios) {
-        auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, rt.sourceHeight));
-        auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, rt.faceSize, Convention::GL,
-                                                  CubeArrangement::HCross));
-        const int samples = 8 * rt.sourceHeight / (2 * rt.faceSize) * 2;
-        for (const auto& [name, env] : envs) {
-            const Image src = rasterize(env, *from, 4), ref = rasterize(env, *to, 32);
-            const ResampleResult exact = resample(src, *from, *to, exactFilter());
-            const double eExact = relRmse(exact.image, ref, *to);
-            const double eFloor =
-                relRmse(bruteForceBox(src, *from, *to, samples, 384, 5.0f), ref, *to);
-            const double eArea = relRmse(resample(src, *from, *to).image, ref, *to);
-            std::printf(
-                "[floor] %-4s %-5s floor %.3e  exact %.3e (%.3fx)  area/fast %.3e (%.2fx)  "
-                "flux %.1e\n",
-                rt.name, name, eFloor, eExact, eExact / eFloor, eArea, eArea / eFloor,
-                exact.relativeFluxDifference);
-            EXPECT_LT(eExact, 1.02 * eFloor) << rt.name << " " << name;
-            EXPECT_LT(exact.relativeFluxDifference, 1e-6) << rt.name << " " << name;
-        }
-    }
+    // Where the scatter declines: lat-long source texels of 0.70 and 1.41 degrees to 64-px
+    // faces (1.41 degrees at a face's centre). The default area filter is the mip-map filter
+    // at these ratios; its error is printed beside.
+    expectAtTheFloor({{256, 64, "2x"}, {128, 64, "1:1"}}, 8, exactFilter(), ResampleOptions{});
 }
 
 TEST(ExactGather, MagnificationIsSmoothAndKeepsTheRange) {
