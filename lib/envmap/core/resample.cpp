@@ -6,6 +6,7 @@
 #include <envmap/core/resample.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -1214,6 +1215,133 @@ class ExactArea {
     Vec3 north_;
 };
 
+// A symmetry shared by two texel grids: a rotation or reflection M of the sphere (one of
+// the cube's 48, a signed permutation of the axes) that maps each layout's texels onto its
+// own texels, chart by chart, as an integer affine map of texel indices. Lat-long <-> cube
+// has 16 (the quarter turns about the pole, the mirrors through a face centre's meridian
+// and the equator), a camera layout <-> cube 8 (those fixing its view axis). The exact
+// footprint integral is equivariant under them: output texel g(r) integrates the mirror
+// image of r's footprint, so its weights are r's with each source texel mapped by g and
+// each gradient moment by g's linear part. The gather computes one footprint per orbit.
+struct TexelMap {
+    int a[2][2] = {{1, 0}, {0, 1}};  // on texel offsets (x, y)
+    int t[2] = {0, 0};               // on texel indices: i' = a i + t
+    int chart = 0;                   // the image chart
+    int wrap = 0;                    // the image's width where x is periodic (lat-long)
+    void apply(int i, int j, int* oi, int* oj) const {
+        int x = a[0][0] * i + a[0][1] * j + t[0];
+        if (wrap) x = x < 0 ? x + wrap : x >= wrap ? x - wrap : x;
+        *oi = x, *oj = a[1][0] * i + a[1][1] * j + t[1];
+    }
+};
+
+struct GridSymmetry {
+    static constexpr int kCharts = 6;
+    TexelMap out[kCharts], src[kCharts];
+};
+
+// Layout L's texel map under M in chart c (false when M is not a symmetry of its grid
+// there). Found from a texel and its two neighbours, then checked on 7x7 texels across the
+// chart and at its corners (positions exact to 1e-6 px, the same image chart, inside the
+// image).
+bool chartSymmetry(const Layout& L, const Mat3& M, int c, int charts, TexelMap* m) {
+    const int w = L.width(), h = L.height();
+    const bool periodic = L.spec().kind == LayoutKind::LatLong && !L.spec().edgeSampled();
+    double x0 = 0, y0 = 0, x1 = w, y1 = h;
+    if (charts > 1 && !L.chartRect(c, &x0, &y0, &x1, &y1)) return false;
+    auto usable = [&](Vec2 p) { return L.inside(p) && L.chart(p) == c; };
+    auto image = [&](Vec2 p, Vec2* q) {
+        Vec3 d;
+        if (!L.direction(p, &d)) return false;
+        *q = L.position(M * d);
+        return true;
+    };
+    auto unwrap = [&](double x, double ref) {
+        if (!periodic) return x;
+        return x - ref > 0.5 * w ? x - w : x - ref < -0.5 * w ? x + w : x;
+    };
+    // A texel near the chart's centre with neighbours in the chart along both axes.
+    const Vec2 p0{std::floor(0.5 * (x0 + x1)) + 0.5, std::floor(0.5 * (y0 + y1)) + 0.5};
+    const int sx = usable({p0.x + 1, p0.y}) ? 1 : -1, sy = usable({p0.x, p0.y + 1}) ? 1 : -1;
+    const Vec2 p1{p0.x + sx, p0.y}, p2{p0.x, p0.y + sy};
+    Vec2 q0, q1, q2;
+    if (!usable(p0) || !usable(p1) || !usable(p2) || !image(p0, &q0) || !image(p1, &q1) ||
+        !image(p2, &q2))
+        return false;
+    const double col[2][2] = {{(unwrap(q1.x, q0.x) - q0.x) * sx, (q1.y - q0.y) * sx},
+                              {(unwrap(q2.x, q0.x) - q0.x) * sy, (q2.y - q0.y) * sy}};
+    int nonzero = 0;
+    for (int r = 0; r < 2; ++r)
+        for (int k = 0; k < 2; ++k) {
+            const double v = col[k][r];
+            const double rv = std::round(v);
+            if (std::abs(v - rv) > 1e-6 || std::abs(rv) > 1) return false;
+            m->a[r][k] = static_cast<int>(rv);
+            nonzero += rv != 0;
+        }
+    if (nonzero != 2 || m->a[0][0] * m->a[1][1] - m->a[0][1] * m->a[1][0] == 0) return false;
+    // q = A p + s for texel centres, so i' = A i + (A (1/2, 1/2) + s - (1/2, 1/2)).
+    for (int r = 0; r < 2; ++r) {
+        const double s = (r == 0 ? q0.x : q0.y) - m->a[r][0] * p0.x - m->a[r][1] * p0.y;
+        const double tr = s + 0.5 * (m->a[r][0] + m->a[r][1]) - 0.5;
+        if (std::abs(tr - std::round(tr)) > 1e-6) return false;
+        m->t[r] = static_cast<int>(std::round(tr));
+    }
+    m->wrap = periodic ? w : 0;
+    m->chart = charts > 1 ? L.chart(q0) : 0;
+    auto check = [&](int i, int j) {
+        const Vec2 p{i + 0.5, j + 0.5};
+        if (!usable(p)) return true;  // (outside the valid region or the chart: skipped)
+        Vec2 q;
+        if (!image(p, &q)) return false;
+        int oi, oj;
+        m->apply(i, j, &oi, &oj);
+        if (oi < 0 || oi >= w || oj < 0 || oj >= h) return false;
+        const double dx = unwrap(q.x, oi + 0.5) - (oi + 0.5), dy = q.y - (oj + 0.5);
+        return std::abs(dx) <= 1e-6 && std::abs(dy) <= 1e-6 &&
+               (charts == 1 || L.chart({oi + 0.5, oj + 0.5}) == m->chart);
+    };
+    const int i0 = static_cast<int>(x0), i1 = static_cast<int>(std::ceil(x1)) - 1;
+    const int j0 = static_cast<int>(y0), j1 = static_cast<int>(std::ceil(y1)) - 1;
+    for (int b = 0; b < 7; ++b)
+        for (int a = 0; a < 7; ++a)
+            if (!check(i0 + (i1 - i0) * a / 6, j0 + (j1 - j0) * b / 6)) return false;
+    return true;
+}
+
+// The symmetries both grids share, the identity first. Only lat-long, cube (with its
+// chart rectangles), angular, mirror-ball and octahedral grids are tried; others get the
+// identity alone.
+std::vector<GridSymmetry> gridSymmetries(const Layout& from, const Layout& to) {
+    std::vector<GridSymmetry> out(1);
+    auto charts = [](const Layout& L) {
+        const LayoutKind k = L.spec().kind;
+        return k == LayoutKind::Cube ? 6 : k == LayoutKind::Paraboloid ? 0 : 1;
+    };
+    const int fc = charts(from), tc = charts(to);
+    if (fc == 0 || tc == 0) return out;
+    for (int c = 0; c < GridSymmetry::kCharts; ++c) {
+        out[0].out[c].chart = out[0].src[c].chart = c;
+        out[0].out[c].wrap = to.spec().kind == LayoutKind::LatLong ? to.width() : 0;
+        out[0].src[c].wrap = from.spec().kind == LayoutKind::LatLong ? from.width() : 0;
+    }
+    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    for (const auto& perm : perms)
+        for (int signs = 0; signs < 8; ++signs) {
+            Mat3 M;
+            for (int r = 0; r < 3; ++r)
+                for (int k = 0; k < 3; ++k)
+                    M.m[r][k] = k == perm[r] ? ((signs >> r) & 1 ? -1.0 : 1.0) : 0.0;
+            if (M.isIdentity()) continue;
+            GridSymmetry g;
+            bool ok = true;
+            for (int c = 0; c < tc && ok; ++c) ok = chartSymmetry(to, M, c, tc, &g.out[c]);
+            for (int c = 0; c < fc && ok; ++c) ok = chartSymmetry(from, M, c, fc, &g.src[c]);
+            if (ok) out.push_back(g);
+        }
+    return out;
+}
+
 // The exact area filter where the source is not much finer than the output (1:1, 2x and
 // magnification), by gathering: each output texel's footprint is mapped into the source
 // and clipped against the source's texel grid, L_o = sum_s W_os / Omega_o, with Omega_o the
@@ -1243,6 +1371,16 @@ class ExactArea {
 // L_s Omega_s exactly (the term vanishes), so when minifying this is the integral of the
 // piecewise-constant source except along the footprint's boundary; when magnifying it is
 // the linear reconstruction, smooth where the source is.
+//
+// Orbits. Where both grids share symmetries (gridSymmetries: lat-long <-> cube 16, a camera
+// layout <-> cube 8), only the first texel of each orbit (lowest index) is clipped; its
+// footprint becomes a list of taps (source texel, weight on its value, moments on its
+// gradient), which every symmetry maps to its image texel, the moments turned by the
+// symmetry's linear part. The images of one block's texels are gathered one symmetry at a
+// time, so the source texels read together lie together. The output is then exactly
+// equivariant; the direct path differs from it (1e-4 of the mean at worst) only where
+// sub-texels are point-sampled, which are not exactly mirror-symmetric there.
+//
 // Each output texel is computed by one thread in a fixed order: results do not depend on
 // the thread count.
 
@@ -1262,6 +1400,8 @@ constexpr double kGatherExtent = 24.0;
 
 class AreaGather {
   public:
+    static constexpr int kSpan = 16;  // source texels whose gradients are computed together
+
     // A footprint edge: the output segment a -> b (chart c) and its image, points from
     // start to end, each with its parameter along the edge (0..1) and whether the segment
     // to the next point is resolved (straight to within kGatherSagitta, both ends valid).
@@ -1309,28 +1449,64 @@ class AreaGather {
         }
     };
 
+    // A footprint's weight on source texel (i, j) (chart ch): a times its value plus
+    // (bx, by) times its gradient (only when `linear`).
+    struct Tap {
+        int i, j, ch;
+        bool linear;
+        double a, bx, by;
+    };
+    // A row's texel computed here (one per orbit): its taps [begin, end).
+    struct Texel {
+        int i, j, chart;
+        size_t begin, end;
+        double omega;
+    };
+
     // One thread's working memory, reused across its rows: source texels' density model
-    // and gradients for the texels recent rows touched (direct-mapped by texel index), and
-    // the row buffers.
+    // and gradients for the texels recent rows touched (direct-mapped by texel index), the
+    // row buffers, and the row's taps.
     struct Cache {
         static constexpr size_t kSlots = 1 << 16;
         explicit Cache(int nc)
-            : stride(3 + 2 * size_t(nc)), key(kSlots, -1), values(kSlots * stride) {}
+            : stride(2 * size_t(kSpan) * nc),
+              key(kSlots / kSpan, -1),
+              values(kSlots / kSpan * stride),
+              densityKey(kSlots, -1),
+              densities(kSlots * 3) {}
         size_t stride;
         std::vector<long long> key;
-        std::vector<double> values;  // rho, gx, gy, then the gradient (x, y per channel)
+        std::vector<float> values;  // per span of kSpan texels: x slopes, then y slopes
+        std::vector<long long> densityKey;
+        std::vector<double> densities;  // rho, d rho / dx, d rho / dy
         std::vector<Vertex> top, bottom;
         EdgeRow topEdges, bottomEdges;
+        std::vector<Tap> taps;
+        std::vector<Texel> texels;
+        size_t first = 0;  // the current texel's first tap
     };
 
-    AreaGather(const Image& src, const Layout& from, const Layout& to)
-        : src_(src), from_(from), to_(to), grid_(from), nc_(src.channels), ow_(to.width()) {
+    AreaGather(const Image& src, const Layout& from, const Layout& to,
+               std::vector<GridSymmetry> symmetries)
+        : src_(src),
+          from_(from),
+          to_(to),
+          grid_(from),
+          nc_(src.channels),
+          ow_(to.width()),
+          syms_(std::move(symmetries)),
+          spans_((from.width() + kSpan - 1) / kSpan) {
         const LayoutKind fk = from.spec().kind, tk = to.spec().kind;
         maybePartial_ = from.spec().edgeSampled() || fk == LayoutKind::Angular ||
                         fk == LayoutKind::MirrorBall || fk == LayoutKind::Paraboloid;
         outMultiChart_ = tk == LayoutKind::Cube || tk == LayoutKind::Paraboloid;
         outMaybePartial_ = to.spec().edgeSampled() || tk == LayoutKind::Angular ||
                            tk == LayoutKind::MirrorBall || tk == LayoutKind::Paraboloid;
+        for (int c = 0; grid_.multiChart() && c < GridSymmetry::kCharts; ++c) {
+            std::array<double, 4> r;
+            if (!from.chartRect(c, &r[0], &r[1], &r[2], &r[3])) break;
+            rects_.push_back(r);
+        }
         if (fk == LayoutKind::LatLong) {
             // The lat-long's area element depends on the row alone: each row's exact texel
             // solid angle and the element's slope across the row.
@@ -1347,28 +1523,47 @@ class AreaGather {
         }
     }
 
-    // Output rows [j0, j1) into `out` (rows of nc values per texel).
+    // Output rows [j0, j1) into `out` (rows of nc values per texel), and every texel of
+    // their orbits whose first member (lowest index) lies in them.
     void rows(int j0, int j1, Image& out, Cache& cache) const {
-        std::vector<double> om(ow_), sum(nc_);
-        std::vector<int> charts(ow_, 0), prevCharts;
+        std::vector<double> om(ow_), omNext(ow_), sum(nc_);
+        std::vector<int> charts(ow_, 0), chartsNext(ow_, 0), prevCharts;
+        std::vector<char> mine(ow_), mineNext(ow_), need(ow_);
         // Per row: its top and bottom grid points (each with the chart of the texel to its
-        // right, the last with its left neighbour's) and edges; its vertical edges are
-        // made texel by texel, the right one becoming the next texel's left.
+        // right, the last with its left neighbour's) and edges, where a texel of the row
+        // computed here needs them; its vertical edges are made texel by texel, the right
+        // one becoming the next texel's left.
         std::vector<Vertex>&top = cache.top, &bottom = cache.bottom;
         top.resize(ow_ + 1), bottom.resize(ow_ + 1);
         EdgeRow &topEdges = cache.topEdges, &bottomEdges = cache.bottomEdges;
+        auto rowInfo = [&](int j, std::vector<double>& o, std::vector<int>& c,
+                           std::vector<char>& m) {
+            to_.rowSolidAngles(j, o.data());
+            for (int i = 0; i < ow_; ++i) {
+                if (outMultiChart_) c[i] = to_.chart({i + 0.5, j + 0.5});
+                m[i] = o[i] > 0 && firstOfOrbit(i, j, c[i]);
+            }
+        };
+        rowInfo(j0, om, charts, mine);
         bool haveBottom = false;
         for (int j = j0; j < j1; ++j) {
-            to_.rowSolidAngles(j, om.data());
-            if (outMultiChart_)
-                for (int i = 0; i < ow_; ++i) charts[i] = to_.chart({i + 0.5, j + 0.5});
+            if (j + 1 < j1) rowInfo(j + 1, omNext, chartsNext, mineNext);
             auto chartAt = [&](int x) { return charts[std::min(x, ow_ - 1)]; };
-            auto line = [&](int y, std::vector<Vertex>& pts, EdgeRow& edges) {
+            // The grid points of texels x with m[x] set (and their right neighbours'), and
+            // those texels' edges.
+            auto line = [&](int y, const std::vector<char>& m, std::vector<Vertex>& pts,
+                            EdgeRow& edges) {
                 for (int x = 0; x <= ow_; ++x)
-                    pts[x] = checkedVertex({double(x), double(y)}, chartAt(x));
+                    if ((x < ow_ && m[x]) || (x > 0 && m[x - 1]))
+                        pts[x] = checkedVertex({double(x), double(y)}, chartAt(x));
                 edges.clear();
                 EdgeLine e;
                 for (int x = 0; x < ow_; ++x) {
+                    if (!m[x]) {
+                        e.n = 0, e.a = e.b = {0, 0}, e.c = 0;
+                        edges.push(e);
+                        continue;
+                    }
                     const Vec2 a{double(x), double(y)}, b{x + 1.0, double(y)};
                     // A right end on a chart boundary, with this texel's formula.
                     const Vertex vb =
@@ -1380,36 +1575,60 @@ class AreaGather {
             if (haveBottom && charts == prevCharts) {
                 std::swap(top, bottom), std::swap(topEdges, bottomEdges);
             } else {
-                line(j, top, topEdges);
+                line(j, mine, top, topEdges);
             }
-            line(j + 1, bottom, bottomEdges);
+            // The bottom line serves the next row too (as its top, when its charts agree).
+            for (int x = 0; x < ow_; ++x) need[x] = mine[x] || (j + 1 < j1 && mineNext[x]);
+            line(j + 1, need, bottom, bottomEdges);
             haveBottom = true, prevCharts = charts;
-            EdgeLine edges[4];  // top, right, bottom, left
-            edgeLine({0.0, double(j)}, {0.0, j + 1.0}, charts[0], top[0], bottom[0], &edges[3]);
-            float* o = out.at(0, j);
-            for (int i = 0; i < ow_; ++i, o += nc_) {
-                const int ch = charts[i];
-                if (i > 0) {
-                    if (charts[i - 1] == ch) {
-                        std::swap(edges[3], edges[1]);
-                    } else {  // a left edge on a chart boundary, with this texel's formula
-                        const Vec2 a{double(i), double(j)}, b{double(i), j + 1.0};
-                        edgeLine(a, b, ch, checkedVertex(a, ch), checkedVertex(b, ch), &edges[3]);
-                    }
+            EdgeLine edges[4];      // top, right, bottom, left
+            bool leftDone = false;  // edges[1] holds texel i - 1's right edge
+            for (int i = 0; i < ow_; ++i) {
+                if (!(om[i] > 0)) {
+                    float* o = out.at(i, j);
+                    for (int k = 0; k < nc_; ++k) o[k] = 0.0f;
                 }
+                if (!mine[i]) {
+                    leftDone = false;
+                    continue;
+                }
+                const int ch = charts[i];
+                if (leftDone && charts[i - 1] == ch)
+                    std::swap(edges[3], edges[1]);
+                else  // (top[i] and bottom[i] carry this texel's chart)
+                    edgeLine({double(i), double(j)}, {double(i), j + 1.0}, ch, top[i], bottom[i],
+                             &edges[3]);
                 const Vec2 a{i + 1.0, double(j)}, b{i + 1.0, j + 1.0};
                 if (i + 1 < ow_ && charts[i + 1] == ch)
                     edgeLine(a, b, ch, top[i + 1], bottom[i + 1], &edges[1]);
                 else
                     edgeLine(a, b, ch, checkedVertex(a, ch), checkedVertex(b, ch), &edges[1]);
-                for (int k = 0; k < nc_; ++k) o[k] = 0.0f;
-                if (!(om[i] > 0)) continue;
+                leftDone = true;
                 topEdges.get(i, &edges[0]), bottomEdges.get(i, &edges[2]);
                 const EdgeLine* e[4] = {&edges[0], &edges[1], &edges[2], &edges[3]};
-                std::fill(sum.begin(), sum.end(), 0.0);
-                square({double(i), double(j)}, 1.0, ch, e, 0, sum.data(), cache);
-                for (int k = 0; k < nc_; ++k) o[k] = static_cast<float>(sum[k] / om[i]);
+                cache.first = cache.taps.size();
+                square({double(i), double(j)}, 1.0, ch, e, 0, cache);
+                cache.texels.push_back({i, j, ch, cache.first, cache.taps.size(), om[i]});
             }
+            // Each symmetry's images of the texels computed so far, one symmetry at a time
+            // (the source texels one of them reads lie together, so their gradients are
+            // computed about once), at the block's end or when the taps fill 2.5 MB.
+            if (j + 1 == j1 || cache.taps.size() > (1u << 16)) {
+                for (const GridSymmetry& g : syms_)
+                    for (const Texel& t : cache.texels) {
+                        int oi, oj;
+                        g.out[t.chart].apply(t.i, t.j, &oi, &oj);
+                        const Tap *b = cache.taps.data() + t.begin, *e = cache.taps.data() + t.end;
+                        if (nc_ == 3)
+                            gatherTexel<3>(b, e, g, sum.data(), cache);
+                        else
+                            gatherTexel<0>(b, e, g, sum.data(), cache);
+                        float* o = out.at(oi, oj);
+                        for (int k = 0; k < nc_; ++k) o[k] = static_cast<float>(sum[k] / t.omega);
+                    }
+                cache.taps.clear(), cache.texels.clear();
+            }
+            std::swap(om, omNext), std::swap(charts, chartsNext), std::swap(mine, mineNext);
         }
     }
 
@@ -1507,7 +1726,7 @@ class AreaGather {
 
     // The output square at o (side `size`, chart oc) with edges e[] (top and bottom left to
     // right, right and left top to bottom): its integral added to sum.
-    void square(Vec2 o, double size, int oc, const EdgeLine* const* e, int depth, double* sum,
+    void square(Vec2 o, double size, int oc, const EdgeLine* const* e, int depth,
                 Cache& cache) const {
         bool resolved = true;
         for (int k = 0; k < 4; ++k) resolved = resolved && e[k]->resolved();
@@ -1524,15 +1743,15 @@ class AreaGather {
             if (grid_.clip(
                     poly, n,
                     [&](int i, int j, int ch, double area, Vec2 m) {
-                        piece(i, j, ch, area, m, sum, cache);
+                        piece(i, j, ch, area, m, cache);
                     },
                     kGatherExtent, true, &orientation)) {
-                for (int k = 0; k < 4; ++k) bulge(*e[k], k < 2 ? orientation : -orientation, sum);
+                for (int k = 0; k < 4; ++k) bulge(*e[k], k < 2 ? orientation : -orientation, cache);
                 return;
             }
         }
         if (depth >= kGatherMaxDepth) {
-            point({o.x + 0.5 * size, o.y + 0.5 * size}, size, oc, sum, cache);
+            point({o.x + 0.5 * size, o.y + 0.5 * size}, size, oc, cache);
             return;
         }
         // 2x2 sub-squares: the outer edges' halves, and the cross through the centre.
@@ -1552,7 +1771,7 @@ class AreaGather {
             {&cross[1], &halves[1][1], &halves[2][1], &cross[2]},  // bottom right
         };
         const Vec2 origin[4] = {o, {c.x, o.y}, {o.x, c.y}, c};
-        for (int k = 0; k < 4; ++k) square(origin[k], h, oc, sub[k], depth + 1, sum, cache);
+        for (int k = 0; k < 4; ++k) square(origin[k], h, oc, sub[k], depth + 1, cache);
     }
 
     // The edges are parabolas through each triple (start, midpoint, end) of their points,
@@ -1560,7 +1779,7 @@ class AreaGather {
     // signed area, cross(m - a, b - a) / 6, to the footprint (to the source texel holding
     // the midpoint). The neighbour across the edge takes the same area away, so the tiling
     // stays exact. `sign`: the polygon's orientation, negated for an edge traversed backwards.
-    void bulge(const EdgeLine& e, double sign, double* sum) const {
+    void bulge(const EdgeLine& e, double sign, Cache& cache) const {
         for (int k = 0; k + 2 < e.n; k += 2) {
             const Vertex &va = e.v[k], &vm = e.v[k + 1], &vb = e.v[k + 2];
             Vec2 a = va.p, b = vb.p;
@@ -1586,15 +1805,14 @@ class AreaGather {
                 w = area * (rowRho_.empty() ? from_.areaElement(m)
                                             : rowRho_[j] + rowSlope_[j] * (m.y - j - 0.5));
             }
-            const float* v = src_.at(i, j);
-            for (int c = 0; c < nc_; ++c) sum[c] += w * v[c];
+            add(cache, i, j, ch, false, w, 0.0, 0.0);
         }
     }
 
     // A sub-square's sample: the reconstruction at its centre times its solid angle. One
     // on the edge of the output's valid region is weighted by its valid fraction (4x4
     // points) and sampled at their mean.
-    void point(Vec2 q, double size, int oc, double* sum, Cache& cache) const {
+    void point(Vec2 q, double size, int oc, Cache& cache) const {
         double fraction = 1;
         if (outMaybePartial_ && !(to_.inside({q.x - 0.5 * size, q.y - 0.5 * size}) &&
                                   to_.inside({q.x + 0.5 * size, q.y - 0.5 * size}) &&
@@ -1615,77 +1833,180 @@ class AreaGather {
         const Vec2 p = from_.lookupPosition(to_.extendedDirection(q, oc));
         const int i = std::clamp(static_cast<int>(std::floor(p.x)), 0, from_.width() - 1);
         const int j = std::clamp(static_cast<int>(std::floor(p.y)), 0, from_.height() - 1);
-        const float* v = src_.at(i, j);
         const bool linear = !(maybePartial_ && from_.texelPartial(i, j));
-        const double* g = linear ? model(i, j, from_.chart(p), cache) + 3 : nullptr;
-        for (int k = 0; k < nc_; ++k)
-            sum[k] += w * (v[k] +
-                           (g ? g[2 * k] * (p.x - i - 0.5) + g[2 * k + 1] * (p.y - j - 0.5) : 0.0));
+        add(cache, i, j, from_.chart(p), linear, w, linear ? w * (p.x - i - 0.5) : 0.0,
+            linear ? w * (p.y - j - 0.5) : 0.0);
     }
 
     // Piece of source texel (i, j), chart ch: `area` px^2 with centroid m (texel coordinates).
-    void piece(int i, int j, int ch, double area, Vec2 m, double* sum, Cache& cache) const {
-        const float* v = src_.at(i, j);
+    void piece(int i, int j, int ch, double area, Vec2 m, Cache& cache) const {
         if (maybePartial_ && from_.texelPartial(i, j)) {
             Vec3 d;
-            const double w = area * from_.tap(m, ch, &d);
-            for (int k = 0; k < nc_; ++k) sum[k] += v[k] * w;
+            add(cache, i, j, ch, false, area * from_.tap(m, ch, &d), 0.0, 0.0);
             return;
         }
         if (area > 1 - 1e-9) {  // the whole texel: its solid angle, no slope or gradient term
-            const double w = rowRho_.empty() ? model(i, j, ch, cache)[0] : rowRho_[j];
-            for (int k = 0; k < nc_; ++k) sum[k] += v[k] * w;
+            add(cache, i, j, ch, false, rowRho_.empty() ? density(i, j, cache)[0] : rowRho_[j], 0.0,
+                0.0);
             return;
         }
         const double dx = m.x - i - 0.5, dy = m.y - j - 0.5;
-        const double* md = model(i, j, ch, cache);
-        const double w = area * (md[0] + md[1] * dx + md[2] * dy), wg = area * md[0];
-        const double* g = md + 3;
-        for (int k = 0; k < nc_; ++k) sum[k] += v[k] * w + wg * (g[2 * k] * dx + g[2 * k + 1] * dy);
+        double rho = 0, sx = 0, sy = 0;
+        if (!rowRho_.empty()) {
+            rho = rowRho_[j], sy = rowSlope_[j];
+        } else {
+            const double* md = density(i, j, cache);
+            rho = md[0], sx = md[1], sy = md[2];
+        }
+        const double wg = area * rho;
+        add(cache, i, j, ch, true, area * (rho + sx * dx + sy * dy), wg * dx, wg * dy);
     }
 
-    // Source texel (i, j)'s model: its density (solid angle per pixel^2, linear: the mean,
-    // which is the texel's exact solid angle, and slopes from the area element a quarter
-    // texel either side), then its limited gradient per channel.
-    const double* model(int i, int j, int ch, Cache& cache) const {
+    // Adds a tap to the current texel's, merged with a recent one on the same source texel
+    // (a footprint's pieces and slivers of one texel come close together).
+    static void add(Cache& cache, int i, int j, int ch, bool linear, double a, double bx,
+                    double by) {
+        const size_t stop =
+            std::max(cache.first, cache.taps.size() > 8 ? cache.taps.size() - 8 : 0);
+        for (size_t k = cache.taps.size(); k-- > stop;) {
+            Tap& t = cache.taps[k];
+            if (t.i == i && t.j == j && t.ch == ch) {
+                t.a += a, t.bx += bx, t.by += by, t.linear = t.linear || linear;
+                return;
+            }
+        }
+        cache.taps.push_back({i, j, ch, linear, a, bx, by});
+    }
+
+    // Texel taps [t, end) seen through symmetry g, into sum: each mapped texel's value
+    // times a, plus its gradient times the moments turned by g's linear part. NC: the
+    // channel count when it is known at compile time (the sums stay in registers), else 0.
+    template <int NC>
+    void gatherTexel(const Tap* t, const Tap* end, const GridSymmetry& g, double* sum,
+                     Cache& cache) const {
+        const int nc = NC > 0 ? NC : nc_;
+        double local[NC > 0 ? NC : 1] = {};
+        double* acc = sum;
+        if constexpr (NC > 0) acc = local;
+        for (int k = 0; k < nc; ++k) acc[k] = 0.0;
+        for (; t != end; ++t) {
+            const TexelMap& m = g.src[t->ch];
+            int i, j;
+            m.apply(t->i, t->j, &i, &j);
+            const float* v = src_.at(i, j);
+            if (!t->linear) {
+                for (int k = 0; k < nc; ++k) acc[k] += t->a * v[k];
+                continue;
+            }
+            const double bx = m.a[0][0] * t->bx + m.a[0][1] * t->by;
+            const double by = m.a[1][0] * t->bx + m.a[1][1] * t->by;
+            const Gradient gr = gradient(i, j, cache);
+            for (int k = 0; k < nc; ++k) acc[k] += t->a * v[k] + bx * gr.x[k] + by * gr.y[k];
+        }
+        if constexpr (NC > 0)
+            for (int k = 0; k < nc; ++k) sum[k] = local[k];
+    }
+
+    // True when output texel (i, j) (chart c) has the lowest index of its orbit under the
+    // symmetries: the one whose footprint is computed.
+    bool firstOfOrbit(int i, int j, int c) const {
+        const long long self = static_cast<long long>(j) * ow_ + i;
+        for (size_t k = 1; k < syms_.size(); ++k) {
+            int oi, oj;
+            syms_[k].out[c].apply(i, j, &oi, &oj);
+            if (static_cast<long long>(oj) * ow_ + oi < self) return false;
+        }
+        return true;
+    }
+
+    // Source texel (i, j)'s density (solid angle per pixel^2), linear: the mean, which is
+    // the texel's exact solid angle, and slopes from the area element a quarter texel
+    // either side (not for lat-long sources: their rows' tables).
+    const double* density(int i, int j, Cache& cache) const {
         const long long idx = static_cast<long long>(j) * from_.width() + i;
         const size_t slot = static_cast<size_t>(idx) % Cache::kSlots;
-        double* md = cache.values.data() + slot * cache.stride;
-        if (cache.key[slot] == idx) return md;
-        cache.key[slot] = idx;
+        double* md = cache.densities.data() + slot * 3;
+        if (cache.densityKey[slot] == idx) return md;
+        cache.densityKey[slot] = idx;
         const Vec2 c{i + 0.5, j + 0.5};
-        if (!rowRho_.empty()) {
-            md[0] = rowRho_[j], md[1] = 0, md[2] = rowSlope_[j];
-        } else {
-            md[0] = from_.texelSolidAngle(i, j);
-            md[1] =
-                2 * (from_.areaElement({c.x + 0.25, c.y}) - from_.areaElement({c.x - 0.25, c.y}));
-            md[2] =
-                2 * (from_.areaElement({c.x, c.y + 0.25}) - from_.areaElement({c.x, c.y - 0.25}));
-        }
-        gradient(i, j, ch, src_.at(i, j), md + 3);
+        md[0] = from_.texelSolidAngle(i, j);
+        md[1] = 2 * (from_.areaElement({c.x + 0.25, c.y}) - from_.areaElement({c.x - 0.25, c.y}));
+        md[2] = 2 * (from_.areaElement({c.x, c.y + 0.25}) - from_.areaElement({c.x, c.y - 0.25}));
         return md;
     }
 
-    // The limited gradient of source texel (i, j) (chart ch, values v): g[2k], g[2k+1] the
-    // x and y slopes of channel k per source pixel (0 without a usable neighbour).
-    void gradient(int i, int j, int ch, const float* v, double* g) const {
-        const float* n[4] = {neighbour(i - 1, j, ch), neighbour(i + 1, j, ch),
-                             neighbour(i, j - 1, ch), neighbour(i, j + 1, ch)};
-        for (int k = 0; k < nc_; ++k) {
-            const double c = v[k];
-            double lo = c, hi = c, s[2];
-            for (int axis = 0; axis < 2; ++axis) {
-                const float *m = n[2 * axis], *p = n[2 * axis + 1];
-                s[axis] = m && p ? 0.5 * (double(p[k]) - m[k]) : p ? p[k] - c : m ? c - m[k] : 0.0;
-                if (m) lo = std::min(lo, double(m[k])), hi = std::max(hi, double(m[k]));
-                if (p) lo = std::min(lo, double(p[k])), hi = std::max(hi, double(p[k]));
+    // Source texel (i, j)'s limited gradient: x[k] and y[k] the slopes of channel k per
+    // source pixel. Computed and cached a span of kSpan texels of its row at a time (the
+    // taps of neighbouring footprints read neighbouring texels).
+    struct Gradient {
+        const float *x, *y;
+    };
+    Gradient gradient(int i, int j, Cache& cache) const {
+        const int s = i / kSpan;
+        const long long key = static_cast<long long>(j) * spans_ + s;
+        const size_t slot = static_cast<size_t>(key) % cache.key.size();
+        float* g = cache.values.data() + slot * cache.stride;
+        if (cache.key[slot] != key) cache.key[slot] = key, spanGradient(s * kSpan, j, g);
+        const int o = (i - s * kSpan) * nc_;
+        return {g + o, g + kSpan * nc_ + o};
+    }
+
+    // The gradients of texels i0 .. i0 + kSpan - 1 of row j into g (x slopes, then y).
+    // Gradients are central differences limited (Barth & Jespersen) so that the linear
+    // reconstruction stays within the range of the texel and its four neighbours; the
+    // largest excursion over the texel is at a corner, |sx|/2 + |sy|/2.
+    void spanGradient(int i0, int j, float* g) const {
+        const int w = from_.width(), n = std::min(kSpan, w - i0);
+        const float* v = src_.at(i0, j);
+        float *gx = g, *gy = g + kSpan * nc_;
+        if (n == kSpan && spanInterior(i0, j)) {  // all four neighbours, in one chart
+            const long long row = static_cast<long long>(w) * nc_;
+            const int step = nc_;
+            for (int k = 0; k < kSpan * nc_; ++k) {
+                const float c = v[k], m0 = v[k - step], p0 = v[k + step], m1 = v[k - row],
+                            p1 = v[k + row];
+                const float sx = 0.5f * (p0 - m0), sy = 0.5f * (p1 - m1);
+                const float lo = std::min(std::min(std::min(c, m0), std::min(p0, m1)), p1);
+                const float hi = std::max(std::max(std::max(c, m0), std::max(p0, m1)), p1);
+                const float ext = 0.5f * (std::abs(sx) + std::abs(sy));
+                // (lim is 0 where ext is: no division by zero, no branch)
+                const float lim = std::min(ext, std::min(hi - c, c - lo));
+                const float phi = lim / std::max(ext, std::numeric_limits<float>::min());
+                gx[k] = phi * sx, gy[k] = phi * sy;
             }
-            // The largest excursion over the texel is at a corner: |sx|/2 + |sy|/2.
-            const double ext = 0.5 * (std::abs(s[0]) + std::abs(s[1]));
-            const double phi = ext > 0 ? std::min({1.0, (hi - c) / ext, (c - lo) / ext}) : 0.0;
-            g[2 * k] = phi * s[0], g[2 * k + 1] = phi * s[1];
+            return;
         }
+        for (int t = 0; t < n; ++t) {
+            const int i = i0 + t;
+            const int ch = grid_.multiChart() ? from_.chart({i + 0.5, j + 0.5}) : 0;
+            const float* n4[4] = {neighbour(i - 1, j, ch), neighbour(i + 1, j, ch),
+                                  neighbour(i, j - 1, ch), neighbour(i, j + 1, ch)};
+            for (int k = 0; k < nc_; ++k) {
+                const float c = v[t * nc_ + k];
+                float lo = c, hi = c, sd[2];
+                for (int axis = 0; axis < 2; ++axis) {
+                    const float *m = n4[2 * axis], *p = n4[2 * axis + 1];
+                    sd[axis] = m && p ? 0.5f * (p[k] - m[k]) : p ? p[k] - c : m ? c - m[k] : 0.0f;
+                    if (m) lo = std::min(lo, m[k]), hi = std::max(hi, m[k]);
+                    if (p) lo = std::min(lo, p[k]), hi = std::max(hi, p[k]);
+                }
+                const float ext = 0.5f * (std::abs(sd[0]) + std::abs(sd[1]));
+                const float lim = std::min(ext, std::min(hi - c, c - lo));
+                const float phi = lim / std::max(ext, std::numeric_limits<float>::min());
+                gx[t * nc_ + k] = phi * sd[0], gy[t * nc_ + k] = phi * sd[1];
+            }
+        }
+    }
+
+    // True when every texel of the span from (i0, j) has its four neighbours in its own
+    // chart and none is partial.
+    bool spanInterior(int i0, int j) const {
+        if (maybePartial_ || j < 1 || j + 1 >= from_.height()) return false;
+        if (!grid_.multiChart()) return i0 >= 1 && i0 + kSpan + 1 <= from_.width();
+        for (const auto& r : rects_)
+            if (i0 - 1 >= r[0] && i0 + kSpan + 1 <= r[2] && j - 1 >= r[1] && j + 2 <= r[3])
+                return true;
+        return false;
     }
 
     // Source texel (i, j) when it is a valid neighbour in chart ch (across the lat-long
@@ -1707,6 +2028,9 @@ class AreaGather {
     const int nc_, ow_;
     bool maybePartial_ = false, outMultiChart_ = false, outMaybePartial_ = false;
     std::vector<double> rowRho_, rowSlope_;
+    std::vector<GridSymmetry> syms_;
+    std::vector<std::array<double, 4>> rects_;  // multi-chart sources' chart rectangles
+    int spans_ = 0;                             // spans of kSpan texels per source row
 };
 
 // The exact area filters when they apply: every source value finite (else false, and the
@@ -1766,7 +2090,9 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
     if (maxThreads < 1) {
         // Too little memory for the scatter's sums (the source is not many times finer
         // than the output): gather, one output row at a time.
-        const AreaGather ag(src, from, to);
+        std::vector<GridSymmetry> syms = gridSymmetries(from, to);
+        if (!opt.useSymmetry) syms.resize(1);
+        const AreaGather ag(src, from, to, std::move(syms));
         const int blockRows = 8, blocks = (to.height() + blockRows - 1) / blockRows;
         std::atomic<int> next{0};
         parallelFor(threads, threads, [&](int) {
@@ -1799,6 +2125,10 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
 }
 
 }  // namespace
+
+int detail::sharedGridSymmetries(const Layout& a, const Layout& b) {
+    return static_cast<int>(gridSymmetries(a, b).size());
+}
 
 ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
                         const ResampleOptions& opt) {

@@ -40,6 +40,11 @@ struct ResampleOptions {
     // (resample.cpp). true evaluates every texel and tap exactly: a reference, about 2.5x
     // slower.
     bool exactMap = false;
+    // The gather (exact filter below about 9x minification) computes one footprint per
+    // orbit of the symmetries the two grids share (lat-long <-> cube: 16) and maps its
+    // weights to the others. false computes every texel's own footprint: a reference for
+    // tests, the same to about 1e-5 relative.
+    bool useSymmetry = true;
     // Called with the fraction of output rows done, from worker threads (serialize inside).
     std::function<void(double)> progress;
 };
@@ -55,5 +60,12 @@ struct ResampleResult {
 // Throws Error if the image size does not match `from`.
 ResampleResult resample(const Image& src, const Layout& from, const Layout& to,
                         const ResampleOptions& options = {});
+
+namespace detail {
+// How many rotations and reflections of the sphere (the identity included) map both
+// layouts' texel grids onto themselves: the orbits the gather computes once (resample.cpp,
+// gridSymmetries). For tests.
+int sharedGridSymmetries(const Layout& a, const Layout& b);
+}  // namespace detail
 
 }  // namespace envmap

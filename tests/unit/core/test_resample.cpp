@@ -824,3 +824,79 @@ TEST(ExactGather, BeatsTheMipMapFilterOnEveryFaceOfAProbeCross) {
         EXPECT_LT(eExact, eArea) << "face " << f;
     }
 }
+
+// The gather computes one footprint per orbit of the symmetries both grids share and maps
+// its weights to the other texels of the orbit. Against every texel's own footprint
+// (useSymmetry = false), at 1:1 and 2x, including crosses with rotated faces, camera
+// layouts, a yawed lat-long (its mirrors are lost) and grids with no common symmetry. The
+// two differ where footprints are split into point-sampled sub-texels (near lat-long poles,
+// rims and folds): the direct path's sub-texels are not exactly mirror-symmetric, the
+// orbit's are by construction. On a rough environment (values 0.1 to 1.9), measured worst
+// 2.5e-4 of the mean value; bound 1e-3.
+TEST(ExactGather, SymmetricOrbitsMatchEveryTexelsOwnFootprint) {
+    Environment rough;
+    rough.channels = 3;
+    rough.smooth = [](Vec3 d, float* o) {
+        const double n = std::sin(40 * d.x) * std::sin(37 * d.y + 1) * std::sin(43 * d.z + 2);
+        o[0] = float(1 + 0.9 * n), o[1] = float(std::exp(8 * (d.y - 1))), o[2] = 0.5f;
+    };
+    const LayoutSpec ll = LayoutSpec::withSize(LayoutKind::LatLong, 128);
+    LayoutSpec yawed = ll;
+    yawed.orientation.yawDeg = 10;
+    const LayoutSpec hcross =
+        LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::GL, CubeArrangement::HCross);
+    const LayoutSpec vcross =
+        LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::HDRShop, CubeArrangement::VCross);
+    const LayoutSpec exr =
+        LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::OpenEXR, CubeArrangement::OpenEXR);
+    const LayoutSpec angular = LayoutSpec::withSize(LayoutKind::Angular, 256);
+    const LayoutSpec ball = LayoutSpec::withSize(LayoutKind::MirrorBall, 256);
+    const LayoutSpec octa = LayoutSpec::withSize(LayoutKind::Octahedral, 160);
+    const LayoutSpec para = LayoutSpec::withSize(LayoutKind::Paraboloid, 128);
+    struct Case {
+        LayoutSpec from, to;
+        // Lat-long <-> cube: the quarter turns about the pole axis, the mirrors through
+        // it (4 with those), times the equator's. A camera layout <-> cube: those about
+        // its view axis. Lat-long <-> a camera layout: the half turn about the view axis
+        // and two mirrors. OpenEXR's edge-sampled cube and the paraboloid give none (no
+        // chart rectangles).
+        int symmetries;
+    };
+    const Case cases[] = {
+        {ll, hcross, 16},   {hcross, ll, 16},     {ll, vcross, 16},  {exr, ll, 1},
+        {yawed, hcross, 8}, {angular, vcross, 8}, {ball, hcross, 8}, {hcross, octa, 8},
+        {ll, angular, 4},   {octa, ll, 4},        {para, hcross, 1}, {hcross, para, 1},
+    };
+    ResampleOptions direct = exactFilter();
+    direct.useSymmetry = false;
+    double worstOverall = 0;
+    for (const Case& c : cases)
+        for (int scale : {1, 2}) {
+            LayoutSpec sized = LayoutSpec::withSize(c.from.kind, c.from.size() * scale,
+                                                    c.from.convention, c.from.arrangement);
+            sized.orientation = c.from.orientation;
+            auto from = makeLayout(sized);
+            auto to = makeLayout(c.to);
+            const std::string pair = sized.describe() + " -> " + c.to.describe();
+            EXPECT_EQ(detail::sharedGridSymmetries(*from, *to), c.symmetries) << pair;
+            const Image src = rasterize(rough, *from, 1);
+            const ResampleResult a = resample(src, *from, *to, exactFilter());
+            const ResampleResult b = resample(src, *from, *to, direct);
+            double worst = 0, sum = 0;
+            for (size_t k = 0; k < a.image.pixels.size(); ++k) {
+                worst = std::max(worst, std::abs(double(a.image.pixels[k]) - b.image.pixels[k]));
+                sum += std::abs(b.image.pixels[k]);
+            }
+            worst /= sum / double(b.image.pixels.size());
+            worstOverall = std::max(worstOverall, worst);
+            if (getenv("ENVMAP_TEST_VERBOSE"))
+                std::printf("[symmetry] %-60s %2d: worst difference %.1e of the mean\n",
+                            pair.c_str(), c.symmetries, worst);
+            if (c.symmetries == 1) {
+                EXPECT_EQ(a.image.pixels, b.image.pixels) << pair;
+            }
+            EXPECT_LT(worst, 1e-3) << pair;
+            EXPECT_NEAR(a.relativeFluxDifference, b.relativeFluxDifference, 1e-6) << pair;
+        }
+    std::printf("[symmetry] worst difference %.1e of the mean value\n", worstOverall);
+}
