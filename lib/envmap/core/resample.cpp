@@ -1398,6 +1398,25 @@ constexpr int kGatherMaxDepth = 6;
 // split.
 constexpr double kGatherExtent = 24.0;
 
+// The limited gradients (AreaGather::spanGradient) of a span of N texels of NC channels
+// whose four neighbours all exist: v the span's first value, row the stride between rows.
+// Written for the vectorizer (fixed trip count, no aliasing, no branch).
+template <int NC, int N>
+void interiorSpanGradient(const float* __restrict v, long long row, float* __restrict gx,
+                          float* __restrict gy) {
+    for (int k = 0; k < N * NC; ++k) {
+        const float c = v[k], m0 = v[k - NC], p0 = v[k + NC], m1 = v[k - row], p1 = v[k + row];
+        const float sx = 0.5f * (p0 - m0), sy = 0.5f * (p1 - m1);
+        const float lo = std::min(std::min(std::min(c, m0), std::min(p0, m1)), p1);
+        const float hi = std::max(std::max(std::max(c, m0), std::max(p0, m1)), p1);
+        const float ext = 0.5f * (std::abs(sx) + std::abs(sy));
+        // (lim is 0 where ext is: no division by zero)
+        const float lim = std::min(ext, std::min(hi - c, c - lo));
+        const float phi = lim / std::max(ext, std::numeric_limits<float>::min());
+        gx[k] = phi * sx, gy[k] = phi * sy;
+    }
+}
+
 class AreaGather {
   public:
     static constexpr int kSpan = 16;  // source texels whose gradients are computed together
@@ -1467,11 +1486,11 @@ class AreaGather {
     // and gradients for the texels recent rows touched (direct-mapped by texel index), the
     // row buffers, and the row's taps.
     struct Cache {
-        static constexpr size_t kSlots = 1 << 16;
+        static constexpr size_t kSlots = 1 << 16, kSpanSlots = kSlots / kSpan;
         explicit Cache(int nc)
             : stride(2 * size_t(kSpan) * nc),
-              key(kSlots / kSpan, -1),
-              values(kSlots / kSpan * stride),
+              key(kSpanSlots, -1),
+              values(kSpanSlots * stride),
               densityKey(kSlots, -1),
               densities(kSlots * 3) {}
         size_t stride;
@@ -1506,6 +1525,36 @@ class AreaGather {
             std::array<double, 4> r;
             if (!from.chartRect(c, &r[0], &r[1], &r[2], &r[3])) break;
             rects_.push_back(r);
+        }
+        if (maybePartial_ && !grid_.multiChart()) {
+            // Discs and edge-sampled borders: each row's run of whole texels around the
+            // centre column, [rowLo_, rowHi_) (the valid region is convex), by bisection.
+            const int w = from.width(), h = from.height(), c = w / 2;
+            auto whole = [&](int i, int j) {
+                return from.inside({i + 0.5, j + 0.5}) && !from.texelPartial(i, j);
+            };
+            rowLo_.assign(h, c), rowHi_.assign(h, c);
+            for (int j = 0; j < h; ++j) {
+                if (!whole(c, j)) continue;
+                int lo = 0, hi = c;  // whole(hi); the first whole texel is in [lo, hi]
+                while (lo < hi) {
+                    const int m = (lo + hi) / 2;
+                    if (whole(m, j))
+                        hi = m;
+                    else
+                        lo = m + 1;
+                }
+                rowLo_[j] = lo;
+                lo = c, hi = w - 1;  // whole(lo); the last whole texel is in [lo, hi]
+                while (lo < hi) {
+                    const int m = (lo + hi + 1) / 2;
+                    if (whole(m, j))
+                        lo = m;
+                    else
+                        hi = m - 1;
+                }
+                rowHi_[j] = lo + 1;
+            }
         }
         if (fk == LayoutKind::LatLong) {
             // The lat-long's area element depends on the row alone: each row's exact texel
@@ -1944,7 +1993,7 @@ class AreaGather {
     Gradient gradient(int i, int j, Cache& cache) const {
         const int s = i / kSpan;
         const long long key = static_cast<long long>(j) * spans_ + s;
-        const size_t slot = static_cast<size_t>(key) % cache.key.size();
+        const size_t slot = static_cast<size_t>(key) % Cache::kSpanSlots;
         float* g = cache.values.data() + slot * cache.stride;
         if (cache.key[slot] != key) cache.key[slot] = key, spanGradient(s * kSpan, j, g);
         const int o = (i - s * kSpan) * nc_;
@@ -1961,20 +2010,16 @@ class AreaGather {
         float *gx = g, *gy = g + kSpan * nc_;
         if (n == kSpan && spanInterior(i0, j)) {  // all four neighbours, in one chart
             const long long row = static_cast<long long>(w) * nc_;
-            const int step = nc_;
-            for (int k = 0; k < kSpan * nc_; ++k) {
-                const float c = v[k], m0 = v[k - step], p0 = v[k + step], m1 = v[k - row],
-                            p1 = v[k + row];
-                const float sx = 0.5f * (p0 - m0), sy = 0.5f * (p1 - m1);
-                const float lo = std::min(std::min(std::min(c, m0), std::min(p0, m1)), p1);
-                const float hi = std::max(std::max(std::max(c, m0), std::max(p0, m1)), p1);
-                const float ext = 0.5f * (std::abs(sx) + std::abs(sy));
-                // (lim is 0 where ext is: no division by zero, no branch)
-                const float lim = std::min(ext, std::min(hi - c, c - lo));
-                const float phi = lim / std::max(ext, std::numeric_limits<float>::min());
-                gx[k] = phi * sx, gy[k] = phi * sy;
+            switch (nc_) {
+                case 1:
+                    return interiorSpanGradient<1, kSpan>(v, row, gx, gy);
+                case 3:
+                    return interiorSpanGradient<3, kSpan>(v, row, gx, gy);
+                case 4:
+                    return interiorSpanGradient<4, kSpan>(v, row, gx, gy);
+                default:
+                    break;  // (the general loop below)
             }
-            return;
         }
         for (int t = 0; t < n; ++t) {
             const int i = i0 + t;
@@ -2001,7 +2046,13 @@ class AreaGather {
     // True when every texel of the span from (i0, j) has its four neighbours in its own
     // chart and none is partial.
     bool spanInterior(int i0, int j) const {
-        if (maybePartial_ || j < 1 || j + 1 >= from_.height()) return false;
+        if (j < 1 || j + 1 >= from_.height()) return false;
+        if (maybePartial_) {
+            if (grid_.multiChart() || rowLo_.empty()) return false;
+            return i0 >= std::max(rowLo_[j - 1], rowLo_[j + 1]) &&
+                   i0 + kSpan <= std::min(rowHi_[j - 1], rowHi_[j + 1]) && i0 - 1 >= rowLo_[j] &&
+                   i0 + kSpan + 1 <= rowHi_[j];
+        }
         if (!grid_.multiChart()) return i0 >= 1 && i0 + kSpan + 1 <= from_.width();
         for (const auto& r : rects_)
             if (i0 - 1 >= r[0] && i0 + kSpan + 1 <= r[2] && j - 1 >= r[1] && j + 2 <= r[3])
@@ -2031,6 +2082,7 @@ class AreaGather {
     std::vector<GridSymmetry> syms_;
     std::vector<std::array<double, 4>> rects_;  // multi-chart sources' chart rectangles
     int spans_ = 0;                             // spans of kSpan texels per source row
+    std::vector<int> rowLo_, rowHi_;            // partial sources' whole texels per row
 };
 
 // The exact area filters when they apply: every source value finite (else false, and the
