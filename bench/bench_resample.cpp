@@ -115,4 +115,11 @@ BENCHMARK_CAPTURE(convert, angular1000_to_cube512_area, LayoutKind::Angular, 100
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The same probe gathered exactly (8 shared symmetries; the rim point splits footprints).
+BENCHMARK_CAPTURE(convert, angular1000_to_cube512_exact, LayoutKind::Angular, 1000,
+                  LayoutKind::Cube, 512, Filter::Exact)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 BENCHMARK_MAIN();

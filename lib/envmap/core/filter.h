@@ -7,7 +7,9 @@
 //   exact    the exact area integral at every ratio: as area when minifying that much,
 //            else each output texel's footprint clipped against the source's texels
 //            (resample.cpp, "gathering"), flux conserved to rounding except at folds
-//            and rims. About ten times slower than fast at 1:1. A source holding NaN or
+//            and rims. About 2x the time of fast at 1:1 between lat-long and cube (one
+//            footprint per orbit of their 16 shared symmetries), 3.5x from a light probe,
+//            about 10x where the grids share no symmetry. A source holding NaN or
 //            infinity takes the fast path (both exact filters). In camera lookups the
 //            same as fast;
 //   fast     box over the output texel's solid angle, approximately: stratified samples
