@@ -1480,6 +1480,7 @@ class AreaGather {
         int i, j, chart;
         size_t begin, end;
         double omega;
+        bool partial;  // partly outside the valid region: its images' own solid angles
     };
 
     // One thread's working memory, reused across its rows: source texels' density model
@@ -1590,7 +1591,7 @@ class AreaGather {
             to_.rowSolidAngles(j, o.data());
             for (int i = 0; i < ow_; ++i) {
                 if (outMultiChart_) c[i] = to_.chart({i + 0.5, j + 0.5});
-                m[i] = o[i] > 0 && firstOfOrbit(i, j, c[i]);
+                m[i] = o[i] > 0 && firstOfOrbit(i, j, c[i], partialOut(i, j));
             }
         };
         rowInfo(j0, om, charts, mine);
@@ -1657,7 +1658,8 @@ class AreaGather {
                 const EdgeLine* e[4] = {&edges[0], &edges[1], &edges[2], &edges[3]};
                 cache.first = cache.taps.size();
                 square({double(i), double(j)}, 1.0, ch, e, 0, cache);
-                cache.texels.push_back({i, j, ch, cache.first, cache.taps.size(), om[i]});
+                cache.texels.push_back(
+                    {i, j, ch, cache.first, cache.taps.size(), om[i], partialOut(i, j)});
             }
             // Each symmetry's images of the texels computed so far, one symmetry at a time
             // (the source texels one of them reads lie together, so their gradients are
@@ -1667,13 +1669,17 @@ class AreaGather {
                     for (const Texel& t : cache.texels) {
                         int oi, oj;
                         g.out[t.chart].apply(t.i, t.j, &oi, &oj);
+                        // (An image of a rim texel whose solid angle rounds to 0 belongs to
+                        // its own row's zeroing, not to this orbit.)
+                        const double omega = t.partial ? to_.texelSolidAngle(oi, oj) : t.omega;
+                        if (!(omega > 0)) continue;
                         const Tap *b = cache.taps.data() + t.begin, *e = cache.taps.data() + t.end;
                         if (nc_ == 3)
                             gatherTexel<3>(b, e, g, sum.data(), cache);
                         else
                             gatherTexel<0>(b, e, g, sum.data(), cache);
                         float* o = out.at(oi, oj);
-                        for (int k = 0; k < nc_; ++k) o[k] = static_cast<float>(sum[k] / t.omega);
+                        for (int k = 0; k < nc_; ++k) o[k] = static_cast<float>(sum[k] / omega);
                     }
                 cache.taps.clear(), cache.texels.clear();
             }
@@ -1957,16 +1963,21 @@ class AreaGather {
     }
 
     // True when output texel (i, j) (chart c) has the lowest index of its orbit under the
-    // symmetries: the one whose footprint is computed.
-    bool firstOfOrbit(int i, int j, int c) const {
+    // symmetries: the one whose footprint is computed. For a partial texel (at a rim), among
+    // the images whose own solid angle is positive: one that rounds to 0 is zeroed by its
+    // own row, so every output texel has exactly one writer.
+    bool firstOfOrbit(int i, int j, int c, bool partial) const {
         const long long self = static_cast<long long>(j) * ow_ + i;
         for (size_t k = 1; k < syms_.size(); ++k) {
             int oi, oj;
             syms_[k].out[c].apply(i, j, &oi, &oj);
-            if (static_cast<long long>(oj) * ow_ + oi < self) return false;
+            if (static_cast<long long>(oj) * ow_ + oi < self &&
+                (!partial || to_.texelSolidAngle(oi, oj) > 0))
+                return false;
         }
         return true;
     }
+    bool partialOut(int i, int j) const { return outMaybePartial_ && to_.texelPartial(i, j); }
 
     // Source texel (i, j)'s density (solid angle per pixel^2), linear: the mean, which is
     // the texel's exact solid angle, and slopes from the area element a quarter texel
