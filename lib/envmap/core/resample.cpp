@@ -1483,9 +1483,9 @@ class AreaGather {
         bool partial;  // partly outside the valid region: its images' own solid angles
     };
 
-    // One thread's working memory, reused across its rows: source texels' density model
-    // and gradients for the texels recent rows touched (direct-mapped by texel index), the
-    // row buffers, and the row's taps.
+    // One thread's working memory, reused across its rows: source texels' densities (by
+    // texel) and gradients (by span of kSpan texels) for what recent rows touched, both
+    // direct-mapped by index; the row buffers; the block's taps.
     struct Cache {
         static constexpr size_t kSlots = 1 << 16, kSpanSlots = kSlots / kSpan;
         explicit Cache(int nc)
