@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 
 namespace envmap {
 namespace {
@@ -833,6 +834,133 @@ class TexelGrid {
     bool periodicX_ = false, multiChart_ = false, hasRects_ = false;
 };
 
+// A symmetry shared by two texel grids: a rotation or reflection M of the sphere (one of
+// the cube's 48, a signed permutation of the axes) that maps each layout's texels onto its
+// own texels, chart by chart, as an integer affine map of texel indices. Lat-long <-> cube
+// has 16 (the quarter turns about the pole, the mirrors through a face centre's meridian
+// and the equator), a camera layout <-> cube 8 (those fixing its view axis). The exact
+// footprint integral is equivariant under them: output texel g(r) integrates the mirror
+// image of r's footprint, so its weights are r's with each source texel mapped by g and
+// each gradient moment by g's linear part. The gather computes one footprint per orbit.
+struct TexelMap {
+    int a[2][2] = {{1, 0}, {0, 1}};  // on texel offsets (x, y)
+    int t[2] = {0, 0};               // on texel indices: i' = a i + t
+    int chart = 0;                   // the image chart
+    int wrap = 0;                    // the image's width where x is periodic (lat-long)
+    void apply(int i, int j, int* oi, int* oj) const {
+        int x = a[0][0] * i + a[0][1] * j + t[0];
+        if (wrap) x = x < 0 ? x + wrap : x >= wrap ? x - wrap : x;
+        *oi = x, *oj = a[1][0] * i + a[1][1] * j + t[1];
+    }
+};
+
+struct GridSymmetry {
+    static constexpr int kCharts = 6;
+    TexelMap out[kCharts], src[kCharts];
+};
+
+// Layout L's texel map under M in chart c (false when M is not a symmetry of its grid
+// there). Found from a texel and its two neighbours, then checked on 7x7 texels across the
+// chart and at its corners (positions exact to 1e-6 px, the same image chart, inside the
+// image).
+bool chartSymmetry(const Layout& L, const Mat3& M, int c, int charts, TexelMap* m) {
+    const int w = L.width(), h = L.height();
+    const bool periodic = L.spec().kind == LayoutKind::LatLong && !L.spec().edgeSampled();
+    double x0 = 0, y0 = 0, x1 = w, y1 = h;
+    if (charts > 1 && !L.chartRect(c, &x0, &y0, &x1, &y1)) return false;
+    auto usable = [&](Vec2 p) { return L.inside(p) && L.chart(p) == c; };
+    auto image = [&](Vec2 p, Vec2* q) {
+        Vec3 d;
+        if (!L.direction(p, &d)) return false;
+        *q = L.position(M * d);
+        return true;
+    };
+    auto unwrap = [&](double x, double ref) {
+        if (!periodic) return x;
+        return x - ref > 0.5 * w ? x - w : x - ref < -0.5 * w ? x + w : x;
+    };
+    // A texel near the chart's centre with neighbours in the chart along both axes.
+    const Vec2 p0{std::floor(0.5 * (x0 + x1)) + 0.5, std::floor(0.5 * (y0 + y1)) + 0.5};
+    const int sx = usable({p0.x + 1, p0.y}) ? 1 : -1, sy = usable({p0.x, p0.y + 1}) ? 1 : -1;
+    const Vec2 p1{p0.x + sx, p0.y}, p2{p0.x, p0.y + sy};
+    Vec2 q0, q1, q2;
+    if (!usable(p0) || !usable(p1) || !usable(p2) || !image(p0, &q0) || !image(p1, &q1) ||
+        !image(p2, &q2))
+        return false;
+    const double col[2][2] = {{(unwrap(q1.x, q0.x) - q0.x) * sx, (q1.y - q0.y) * sx},
+                              {(unwrap(q2.x, q0.x) - q0.x) * sy, (q2.y - q0.y) * sy}};
+    int nonzero = 0;
+    for (int r = 0; r < 2; ++r)
+        for (int k = 0; k < 2; ++k) {
+            const double v = col[k][r];
+            const double rv = std::round(v);
+            if (std::abs(v - rv) > 1e-6 || std::abs(rv) > 1) return false;
+            m->a[r][k] = static_cast<int>(rv);
+            nonzero += rv != 0;
+        }
+    if (nonzero != 2 || m->a[0][0] * m->a[1][1] - m->a[0][1] * m->a[1][0] == 0) return false;
+    // q = A p + s for texel centres, so i' = A i + (A (1/2, 1/2) + s - (1/2, 1/2)).
+    for (int r = 0; r < 2; ++r) {
+        const double s = (r == 0 ? q0.x : q0.y) - m->a[r][0] * p0.x - m->a[r][1] * p0.y;
+        const double tr = s + 0.5 * (m->a[r][0] + m->a[r][1]) - 0.5;
+        if (std::abs(tr - std::round(tr)) > 1e-6) return false;
+        m->t[r] = static_cast<int>(std::round(tr));
+    }
+    m->wrap = periodic ? w : 0;
+    m->chart = charts > 1 ? L.chart(q0) : 0;
+    auto check = [&](int i, int j) {
+        const Vec2 p{i + 0.5, j + 0.5};
+        if (!usable(p)) return true;  // (outside the valid region or the chart: skipped)
+        Vec2 q;
+        if (!image(p, &q)) return false;
+        int oi, oj;
+        m->apply(i, j, &oi, &oj);
+        if (oi < 0 || oi >= w || oj < 0 || oj >= h) return false;
+        const double dx = unwrap(q.x, oi + 0.5) - (oi + 0.5), dy = q.y - (oj + 0.5);
+        return std::abs(dx) <= 1e-6 && std::abs(dy) <= 1e-6 &&
+               (charts == 1 || L.chart({oi + 0.5, oj + 0.5}) == m->chart);
+    };
+    const int i0 = static_cast<int>(x0), i1 = static_cast<int>(std::ceil(x1)) - 1;
+    const int j0 = static_cast<int>(y0), j1 = static_cast<int>(std::ceil(y1)) - 1;
+    for (int b = 0; b < 7; ++b)
+        for (int a = 0; a < 7; ++a)
+            if (!check(i0 + (i1 - i0) * a / 6, j0 + (j1 - j0) * b / 6)) return false;
+    return true;
+}
+
+// The symmetries both grids share, the identity first. Only lat-long, cube (with its
+// chart rectangles), angular, mirror-ball and octahedral grids are tried; others get the
+// identity alone.
+std::vector<GridSymmetry> gridSymmetries(const Layout& from, const Layout& to) {
+    std::vector<GridSymmetry> out(1);
+    auto charts = [](const Layout& L) {
+        const LayoutKind k = L.spec().kind;
+        return k == LayoutKind::Cube ? 6 : k == LayoutKind::Paraboloid ? 0 : 1;
+    };
+    const int fc = charts(from), tc = charts(to);
+    if (fc == 0 || tc == 0) return out;
+    for (int c = 0; c < GridSymmetry::kCharts; ++c) {
+        out[0].out[c].chart = out[0].src[c].chart = c;
+        out[0].out[c].wrap = to.spec().kind == LayoutKind::LatLong ? to.width() : 0;
+        out[0].src[c].wrap = from.spec().kind == LayoutKind::LatLong ? from.width() : 0;
+    }
+    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    for (const auto& perm : perms)
+        for (int signs = 0; signs < 8; ++signs) {
+            Mat3 M;
+            for (int r = 0; r < 3; ++r)
+                for (int k = 0; k < 3; ++k)
+                    M.m[r][k] = k == perm[r] ? ((signs >> r) & 1 ? -1.0 : 1.0) : 0.0;
+            if (M.isIdentity()) continue;
+            GridSymmetry g;
+            bool ok = true;
+            for (int c = 0; c < tc && ok; ++c) ok = chartSymmetry(to, M, c, tc, &g.out[c]);
+            for (int c = 0; c < fc && ok; ++c) ok = chartSymmetry(from, M, c, fc, &g.src[c]);
+            if (ok) out.push_back(g);
+        }
+    return out;
+}
+
 class ExactArea {
   public:
     // A share of one source texel: output texel index and weight (a fraction of Omega_s).
@@ -894,47 +1022,84 @@ class ExactArea {
 
     size_t cells() const { return static_cast<size_t>(ow_) * oh_; }
 
-    // Source rows [j0, j1): add(cell, value, solid angle) for each share of each texel.
+    // Source rows [j0, j1): add(cell, value x solid angle) for each share of each texel.
+    // With symmetries (setSymmetries), only the first texel of each orbit is mapped and
+    // split; its shares go, through each symmetry, from its image texel to the image cells.
     template <typename Add>
     void rows(int j0, int j1, const Add& add) const {
         const int w = from_.width();
-        std::vector<double> om(w), run(nc_), share(nc_);
+        const size_t ng = syms_.size();
+        std::vector<double> om(w), share(nc_), run(ng * nc_), scale(ng);
+        std::vector<long long> runCell(ng);
+        std::vector<const float*> vals(ng);
         std::vector<int> charts(w, 0), prevCharts;
+        std::vector<char> mine(w, 1), prevMine;
         std::vector<Vertex> top(w + 1), bottom(w + 1);
         std::vector<Piece> pieces;
         bool haveBottom = false;
+        // The cell's image under symmetry g.
+        auto image = [&](size_t g, size_t cell) -> size_t {
+            if (g == 0) return cell;
+            const int ci = static_cast<int>(cell % ow_), cj = static_cast<int>(cell / ow_);
+            int oi, oj;
+            syms_[g].out[chartOf_[cell]].apply(ci, cj, &oi, &oj);
+            return static_cast<size_t>(oj) * ow_ + oi;
+        };
+        // A share `factor` (a fraction of the texel's solid angle) of the current texel,
+        // and of each of its images, to the cell and its images.
+        auto put = [&](size_t cell, double factor) {
+            for (size_t g = 0; g < ng; ++g) {
+                for (int k = 0; k < nc_; ++k) share[k] = double(vals[g][k]) * factor * scale[g];
+                add(image(g, cell), share.data());
+            }
+        };
         for (int j = j0; j < j1; ++j) {
+            if (!rowColumns(j, &mine)) {
+                haveBottom = false;
+                continue;
+            }
             from_.rowSolidAngles(j, om.data());
             if (multiChart_)
                 for (int i = 0; i < w; ++i) charts[i] = from_.chart({i + 0.5, j + 0.5});
-            if (haveBottom && (!multiChart_ || charts == prevCharts))
+            if (haveBottom && (!multiChart_ || charts == prevCharts) && mine == prevMine)
                 std::swap(top, bottom);
             else
-                vertexLine(j, charts, top.data());
-            vertexLine(j + 1, charts, bottom.data());
-            haveBottom = true;
+                vertexLine(j, charts, mine, top.data());
+            vertexLine(j + 1, charts, mine, bottom.data());
+            haveBottom = true, prevMine = mine;
             if (multiChart_) prevCharts = charts;
             // Consecutive texels wholly inside one output texel are summed first (in
-            // double, in texel order) and added once.
-            long long runCell = -1;
+            // double, in texel order; per symmetry, their images) and added once.
+            std::fill(runCell.begin(), runCell.end(), -1);
             auto flush = [&] {
-                if (runCell >= 0) add(static_cast<size_t>(runCell), run.data());
-                runCell = -1;
+                for (size_t g = 0; g < ng; ++g)
+                    if (runCell[g] >= 0) add(static_cast<size_t>(runCell[g]), &run[g * nc_]);
+                std::fill(runCell.begin(), runCell.end(), -1);
             };
             for (int i = 0; i < w; ++i) {
-                if (!(om[i] > 0)) continue;
-                const float* v = src_.at(i, j);
+                if (!(om[i] > 0) || !mine[i]) continue;
                 const bool partial = maybePartial_ && from_.texelPartial(i, j);
+                for (size_t g = 0; g < ng; ++g) {
+                    int si = i, sj = j;
+                    if (g > 0) syms_[g].src[0].apply(i, j, &si, &sj);
+                    vals[g] = src_.at(si, sj);
+                    // (a rim texel's image has its own solid angle, equal up to rounding)
+                    scale[g] = partial && g > 0 ? from_.texelSolidAngle(si, sj) / om[i] : 1.0;
+                }
                 const bool chartEdge = i + 1 < w && charts[i + 1] != charts[i];
                 const long long cell = top[i].cell;
                 if (!partial && !chartEdge && cell >= 0 && cell == top[i + 1].cell &&
                     cell == bottom[i + 1].cell && cell == bottom[i].cell) {
-                    if (cell != runCell) {
-                        flush();
-                        runCell = cell;
-                        std::fill(run.begin(), run.end(), 0.0);
+                    for (size_t g = 0; g < ng; ++g) {
+                        const long long c = static_cast<long long>(image(g, size_t(cell)));
+                        double* r = &run[g * nc_];
+                        if (c != runCell[g]) {
+                            if (runCell[g] >= 0) add(static_cast<size_t>(runCell[g]), r);
+                            runCell[g] = c;
+                            std::fill(r, r + nc_, 0.0);
+                        }
+                        for (int k = 0; k < nc_; ++k) r[k] += double(vals[g][k]) * om[i];
                     }
-                    for (int k = 0; k < nc_; ++k) run[k] += double(v[k]) * om[i];
                     continue;
                 }
                 Vertex centre;
@@ -942,7 +1107,7 @@ class ExactArea {
                     centre = vertexAt(rowMid_[j].x * eastMid_[i] + rowMid_[j].y * north_);
                 if (!partial && !chartEdge &&
                     splitByOneLine(top[i], top[i + 1], bottom[i + 1], bottom[i],
-                                   separable_ ? &centre : nullptr, v, om[i], add))
+                                   separable_ ? &centre : nullptr, om[i], put))
                     continue;
                 // Corners in order (i, j), (i+1, j), (i+1, j+1), (i, j+1); a right-hand
                 // corner on a chart boundary is recomputed with this texel's chart.
@@ -961,12 +1126,45 @@ class ExactArea {
                     distribute(s0, 1.0, charts[i], c, 1.0, 0, pieces);
                 }
                 flush();
-                for (const Piece& p : pieces) {
-                    for (int k = 0; k < nc_; ++k) share[k] = double(v[k]) * om[i] * p.weight;
-                    add(p.cell, share.data());
-                }
+                for (const Piece& p : pieces) put(p.cell, om[i] * p.weight);
             }
             flush();
+        }
+    }
+
+    // The shared symmetries the scatter uses: those of a one-chart source that map its rows
+    // onto rows (a subgroup: lat-long <-> cube keeps all 16, a light probe its mirrors),
+    // where the output's texel maps are known for every chart. Identity first.
+    void setSymmetries(std::vector<GridSymmetry> all) {
+        syms_.clear();
+        if (multiChart_ || all.size() > 32) all.resize(1);
+        for (const GridSymmetry& g : all)
+            if (g.src[0].a[0][1] == 0 && g.src[0].a[1][0] == 0) syms_.push_back(g);
+        // Per row: the symmetries that keep it (those that move it elsewhere decide the
+        // row: a lower image row means the row is not first of its orbits).
+        const int h = from_.height(), w = from_.width();
+        rowFirst_.assign(h, 1);
+        rowKey_.assign(h, 0);
+        for (int j = 0; j < h; ++j)
+            for (size_t g = 1; g < syms_.size(); ++g) {
+                const TexelMap& m = syms_[g].src[0];
+                const int oj = m.a[1][1] * j + m.t[1];
+                if (oj < j) rowFirst_[j] = 0;
+                if (oj == j) rowKey_[j] |= 1u << g;
+            }
+        // The first-of-orbit columns for each set of row-keeping symmetries.
+        columnMasks_.clear();
+        for (int j = 0; j < h; ++j) {
+            if (!rowFirst_[j] || columnMasks_.count(rowKey_[j])) continue;
+            std::vector<char> m(w, 1);
+            for (int i = 0; i < w; ++i)
+                for (size_t g = 1; g < syms_.size(); ++g)
+                    if (rowKey_[j] >> g & 1) {
+                        int oi, oj;
+                        syms_[g].src[0].apply(i, j, &oi, &oj);
+                        if (oi < i) m[i] = 0;
+                    }
+            columnMasks_[rowKey_[j]] = std::move(m);
         }
     }
 
@@ -974,9 +1172,9 @@ class ExactArea {
     // 1/16 pixel, or its centre within kMaxBow of its corners' mean; see distribute) whose
     // corners lie in two neighbouring texels of one chart, both wholly valid, split by the
     // one grid line between them. False for anything else.
-    template <typename Add>
+    template <typename Put>
     bool splitByOneLine(const Vertex& a, const Vertex& b, const Vertex& c, const Vertex& d,
-                        const Vertex* centre, const float* v, double omega, const Add& add) const {
+                        const Vertex* centre, double omega, const Put& put) const {
         const Vertex* q[4] = {&a, &b, &c, &d};
         long long lo = a.cell, hi = a.cell;
         for (const Vertex* x : q) {
@@ -1017,13 +1215,8 @@ class ExactArea {
                     : mAll;
         const double wLo = aLo * density(li, lj, 0, mLo), wHi = aHi * density(hiI, hj, 0, mHi);
         if (!(wLo >= 0 && wHi >= 0 && wLo + wHi > 0)) return false;
-        double share[16];
-        if (nc_ > 16) return false;
-        const double fLo = omega * wLo / (wLo + wHi), fHi = omega * wHi / (wLo + wHi);
-        for (int k = 0; k < nc_; ++k) share[k] = double(v[k]) * fLo;
-        add(static_cast<size_t>(lo), share);
-        for (int k = 0; k < nc_; ++k) share[k] = double(v[k]) * fHi;
-        add(static_cast<size_t>(hi), share);
+        put(static_cast<size_t>(lo), omega * wLo / (wLo + wHi));
+        put(static_cast<size_t>(hi), omega * wHi / (wLo + wHi));
         return true;
     }
 
@@ -1058,17 +1251,29 @@ class ExactArea {
 
     // The grid points of source line y, each with the chart of the texel to its right (the
     // last with its left neighbour's).
-    void vertexLine(int y, const std::vector<int>& charts, Vertex* out) const {
+    // Only the corners of texels with mine[] set.
+    void vertexLine(int y, const std::vector<int>& charts, const std::vector<char>& mine,
+                    Vertex* out) const {
         const int w = from_.width();
+        auto needed = [&](int x) { return (x < w && mine[x]) || (x > 0 && mine[x - 1]); };
         if (separable_) {
             // D = cos(lat) E(x) + sin(lat) N (see setUpSeparableSource).
             const Vec3 d0 = from_.extendedDirection({0.0, double(y)}, 0);
             const double sl = dot(north_, d0), cl = dot(east_[0], d0);
-            for (int x = 0; x <= w; ++x) out[x] = vertexAt(cl * east_[x] + sl * north_);
+            for (int x = 0; x <= w; ++x)
+                if (needed(x)) out[x] = vertexAt(cl * east_[x] + sl * north_);
             return;
         }
         for (int x = 0; x <= w; ++x)
-            out[x] = vertex({double(x), double(y)}, charts[std::min(x, w - 1)]);
+            if (needed(x)) out[x] = vertex({double(x), double(y)}, charts[std::min(x, w - 1)]);
+    }
+
+    // Row j's first-of-orbit columns into *mine; false when the row has none.
+    bool rowColumns(int j, std::vector<char>* mine) const {
+        if (syms_.size() <= 1) return true;  // (mine stays all set)
+        if (!rowFirst_[j]) return false;
+        *mine = columnMasks_.at(rowKey_[j]);
+        return true;
     }
 
     // A lat-long source's grid directions are D = cos(lat) E(lon) + sin(lat) N in every
@@ -1208,139 +1413,16 @@ class ExactArea {
     std::vector<double> scale_;
     std::vector<float> rho_, gx_, gy_;
     std::vector<signed char> chartOf_;  // chart of each output texel, -1 outside
+    std::vector<GridSymmetry> syms_ = std::vector<GridSymmetry>(1);  // the identity first
+    std::vector<char> rowFirst_;    // rows holding first-of-orbit texels
+    std::vector<unsigned> rowKey_;  // per row: the symmetries that keep it, as bits
+    std::map<unsigned, std::vector<char>> columnMasks_;  // first-of-orbit columns per key
     bool separable_ = false;
     bool multiChart_ = false, maybePartial_ = false;  // of the source
     std::vector<Vec3> east_, eastMid_;
     std::vector<Vec2> rowMid_;  // (cos lat, sin lat) of each row's centre line
     Vec3 north_;
 };
-
-// A symmetry shared by two texel grids: a rotation or reflection M of the sphere (one of
-// the cube's 48, a signed permutation of the axes) that maps each layout's texels onto its
-// own texels, chart by chart, as an integer affine map of texel indices. Lat-long <-> cube
-// has 16 (the quarter turns about the pole, the mirrors through a face centre's meridian
-// and the equator), a camera layout <-> cube 8 (those fixing its view axis). The exact
-// footprint integral is equivariant under them: output texel g(r) integrates the mirror
-// image of r's footprint, so its weights are r's with each source texel mapped by g and
-// each gradient moment by g's linear part. The gather computes one footprint per orbit.
-struct TexelMap {
-    int a[2][2] = {{1, 0}, {0, 1}};  // on texel offsets (x, y)
-    int t[2] = {0, 0};               // on texel indices: i' = a i + t
-    int chart = 0;                   // the image chart
-    int wrap = 0;                    // the image's width where x is periodic (lat-long)
-    void apply(int i, int j, int* oi, int* oj) const {
-        int x = a[0][0] * i + a[0][1] * j + t[0];
-        if (wrap) x = x < 0 ? x + wrap : x >= wrap ? x - wrap : x;
-        *oi = x, *oj = a[1][0] * i + a[1][1] * j + t[1];
-    }
-};
-
-struct GridSymmetry {
-    static constexpr int kCharts = 6;
-    TexelMap out[kCharts], src[kCharts];
-};
-
-// Layout L's texel map under M in chart c (false when M is not a symmetry of its grid
-// there). Found from a texel and its two neighbours, then checked on 7x7 texels across the
-// chart and at its corners (positions exact to 1e-6 px, the same image chart, inside the
-// image).
-bool chartSymmetry(const Layout& L, const Mat3& M, int c, int charts, TexelMap* m) {
-    const int w = L.width(), h = L.height();
-    const bool periodic = L.spec().kind == LayoutKind::LatLong && !L.spec().edgeSampled();
-    double x0 = 0, y0 = 0, x1 = w, y1 = h;
-    if (charts > 1 && !L.chartRect(c, &x0, &y0, &x1, &y1)) return false;
-    auto usable = [&](Vec2 p) { return L.inside(p) && L.chart(p) == c; };
-    auto image = [&](Vec2 p, Vec2* q) {
-        Vec3 d;
-        if (!L.direction(p, &d)) return false;
-        *q = L.position(M * d);
-        return true;
-    };
-    auto unwrap = [&](double x, double ref) {
-        if (!periodic) return x;
-        return x - ref > 0.5 * w ? x - w : x - ref < -0.5 * w ? x + w : x;
-    };
-    // A texel near the chart's centre with neighbours in the chart along both axes.
-    const Vec2 p0{std::floor(0.5 * (x0 + x1)) + 0.5, std::floor(0.5 * (y0 + y1)) + 0.5};
-    const int sx = usable({p0.x + 1, p0.y}) ? 1 : -1, sy = usable({p0.x, p0.y + 1}) ? 1 : -1;
-    const Vec2 p1{p0.x + sx, p0.y}, p2{p0.x, p0.y + sy};
-    Vec2 q0, q1, q2;
-    if (!usable(p0) || !usable(p1) || !usable(p2) || !image(p0, &q0) || !image(p1, &q1) ||
-        !image(p2, &q2))
-        return false;
-    const double col[2][2] = {{(unwrap(q1.x, q0.x) - q0.x) * sx, (q1.y - q0.y) * sx},
-                              {(unwrap(q2.x, q0.x) - q0.x) * sy, (q2.y - q0.y) * sy}};
-    int nonzero = 0;
-    for (int r = 0; r < 2; ++r)
-        for (int k = 0; k < 2; ++k) {
-            const double v = col[k][r];
-            const double rv = std::round(v);
-            if (std::abs(v - rv) > 1e-6 || std::abs(rv) > 1) return false;
-            m->a[r][k] = static_cast<int>(rv);
-            nonzero += rv != 0;
-        }
-    if (nonzero != 2 || m->a[0][0] * m->a[1][1] - m->a[0][1] * m->a[1][0] == 0) return false;
-    // q = A p + s for texel centres, so i' = A i + (A (1/2, 1/2) + s - (1/2, 1/2)).
-    for (int r = 0; r < 2; ++r) {
-        const double s = (r == 0 ? q0.x : q0.y) - m->a[r][0] * p0.x - m->a[r][1] * p0.y;
-        const double tr = s + 0.5 * (m->a[r][0] + m->a[r][1]) - 0.5;
-        if (std::abs(tr - std::round(tr)) > 1e-6) return false;
-        m->t[r] = static_cast<int>(std::round(tr));
-    }
-    m->wrap = periodic ? w : 0;
-    m->chart = charts > 1 ? L.chart(q0) : 0;
-    auto check = [&](int i, int j) {
-        const Vec2 p{i + 0.5, j + 0.5};
-        if (!usable(p)) return true;  // (outside the valid region or the chart: skipped)
-        Vec2 q;
-        if (!image(p, &q)) return false;
-        int oi, oj;
-        m->apply(i, j, &oi, &oj);
-        if (oi < 0 || oi >= w || oj < 0 || oj >= h) return false;
-        const double dx = unwrap(q.x, oi + 0.5) - (oi + 0.5), dy = q.y - (oj + 0.5);
-        return std::abs(dx) <= 1e-6 && std::abs(dy) <= 1e-6 &&
-               (charts == 1 || L.chart({oi + 0.5, oj + 0.5}) == m->chart);
-    };
-    const int i0 = static_cast<int>(x0), i1 = static_cast<int>(std::ceil(x1)) - 1;
-    const int j0 = static_cast<int>(y0), j1 = static_cast<int>(std::ceil(y1)) - 1;
-    for (int b = 0; b < 7; ++b)
-        for (int a = 0; a < 7; ++a)
-            if (!check(i0 + (i1 - i0) * a / 6, j0 + (j1 - j0) * b / 6)) return false;
-    return true;
-}
-
-// The symmetries both grids share, the identity first. Only lat-long, cube (with its
-// chart rectangles), angular, mirror-ball and octahedral grids are tried; others get the
-// identity alone.
-std::vector<GridSymmetry> gridSymmetries(const Layout& from, const Layout& to) {
-    std::vector<GridSymmetry> out(1);
-    auto charts = [](const Layout& L) {
-        const LayoutKind k = L.spec().kind;
-        return k == LayoutKind::Cube ? 6 : k == LayoutKind::Paraboloid ? 0 : 1;
-    };
-    const int fc = charts(from), tc = charts(to);
-    if (fc == 0 || tc == 0) return out;
-    for (int c = 0; c < GridSymmetry::kCharts; ++c) {
-        out[0].out[c].chart = out[0].src[c].chart = c;
-        out[0].out[c].wrap = to.spec().kind == LayoutKind::LatLong ? to.width() : 0;
-        out[0].src[c].wrap = from.spec().kind == LayoutKind::LatLong ? from.width() : 0;
-    }
-    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    for (const auto& perm : perms)
-        for (int signs = 0; signs < 8; ++signs) {
-            Mat3 M;
-            for (int r = 0; r < 3; ++r)
-                for (int k = 0; k < 3; ++k)
-                    M.m[r][k] = k == perm[r] ? ((signs >> r) & 1 ? -1.0 : 1.0) : 0.0;
-            if (M.isIdentity()) continue;
-            GridSymmetry g;
-            bool ok = true;
-            for (int c = 0; c < tc && ok; ++c) ok = chartSymmetry(to, M, c, tc, &g.out[c]);
-            for (int c = 0; c < fc && ok; ++c) ok = chartSymmetry(from, M, c, fc, &g.src[c]);
-            if (ok) out.push_back(g);
-        }
-    return out;
-}
 
 // The exact area filter where the source is not much finer than the output (1:1, 2x and
 // magnification), by gathering: each output texel's footprint is mapped into the source
@@ -2168,7 +2250,10 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
         });
         return true;
     }
-    const ExactArea ea(src, from, to, threads, maxAbs);
+    ExactArea ea(src, from, to, threads, maxAbs);
+    std::vector<GridSymmetry> syms = gridSymmetries(from, to);
+    if (!opt.useSymmetry) syms.resize(1);
+    ea.setSymmetries(std::move(syms));
     const int chunkRows = 8, chunks = (src.height + chunkRows - 1) / chunkRows;
     std::vector<std::vector<std::int64_t>> acc(maxThreads);
     std::atomic<int> next{0};

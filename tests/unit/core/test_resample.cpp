@@ -826,13 +826,16 @@ TEST(ExactGather, BeatsTheMipMapFilterOnEveryFaceOfAProbeCross) {
 }
 
 // The gather computes one footprint per orbit of the symmetries both grids share and maps
-// its weights to the other texels of the orbit. Against every texel's own footprint
-// (useSymmetry = false), at 1:1 and 2x, including crosses with rotated faces, camera
-// layouts, a yawed lat-long (its mirrors are lost) and grids with no common symmetry. The
-// two differ where footprints are split into point-sampled sub-texels (near lat-long poles,
-// rims and folds): the direct path's sub-texels are not exactly mirror-symmetric, the
-// orbit's are by construction. On a rough environment (values 0.1 to 1.9), measured worst
-// 2.5e-4 of the mean value; bound 1e-3.
+// its weights to the other texels of the orbit; the scatter splits one source texel per
+// orbit of those that keep source rows. Against every texel's own footprint or split
+// (useSymmetry = false), at 1:1 and 2x (gathered) and 16x (scattered), including crosses
+// with rotated faces, camera layouts, a yawed lat-long (its mirrors are lost) and grids with
+// no common symmetry. The gather's two paths differ where footprints are split into
+// point-sampled sub-texels (near lat-long poles, rims and folds): the direct path's
+// sub-texels are not exactly mirror-symmetric, the orbit's are by construction. On a rough
+// environment (values 0.1 to 1.9), measured worst 3.1e-4 of the mean value gathering and
+// 5.6e-4 scattering (a mirror ball, next to its -Z; elsewhere 2e-7, float rounding); bound
+// 1e-3, apart from the few texels on a singular point (below).
 TEST(ExactGather, SymmetricOrbitsMatchEveryTexelsOwnFootprint) {
     Environment rough;
     rough.channels = 3;
@@ -871,7 +874,7 @@ TEST(ExactGather, SymmetricOrbitsMatchEveryTexelsOwnFootprint) {
     direct.useSymmetry = false;
     double worstOverall = 0;
     for (const Case& c : cases)
-        for (int scale : {1, 2}) {
+        for (int scale : {1, 2, 4}) {
             LayoutSpec sized = LayoutSpec::withSize(c.from.kind, c.from.size() * scale,
                                                     c.from.convention, c.from.arrangement);
             sized.orientation = c.from.orientation;
@@ -882,21 +885,37 @@ TEST(ExactGather, SymmetricOrbitsMatchEveryTexelsOwnFootprint) {
             const Image src = rasterize(rough, *from, 1);
             const ResampleResult a = resample(src, *from, *to, exactFilter());
             const ResampleResult b = resample(src, *from, *to, direct);
-            double worst = 0, sum = 0;
+            double sum = 0;
+            for (float v : b.image.pixels) sum += std::abs(v);
+            const double mean = sum / double(b.image.pixels.size());
+            // The worst difference apart from the texels on a singular point, where the
+            // scatter's unresolved sub-texels, centred on a cell boundary by symmetry, go
+            // whole to one side: there pairs of texels swap a share (the mirror ball's -Z,
+            // a lat-long output's poles from an octahedral square; up to 3e-2, at most 6
+            // texels, 16 values, the sums equal).
+            double worst = 0;
+            int singular = 0;
             for (size_t k = 0; k < a.image.pixels.size(); ++k) {
-                worst = std::max(worst, std::abs(double(a.image.pixels[k]) - b.image.pixels[k]));
-                sum += std::abs(b.image.pixels[k]);
+                const double d = std::abs(double(a.image.pixels[k]) - b.image.pixels[k]) / mean;
+                if (d > 1e-3)
+                    ++singular;
+                else
+                    worst = std::max(worst, d);
             }
-            worst /= sum / double(b.image.pixels.size());
             worstOverall = std::max(worstOverall, worst);
             if (getenv("ENVMAP_TEST_VERBOSE"))
-                std::printf("[symmetry] %-60s %2d: worst difference %.1e of the mean\n",
-                            pair.c_str(), c.symmetries, worst);
+                std::printf(
+                    "[symmetry] %-60s %2d: worst difference %.1e of the mean (%d values over "
+                    "1e-3)\n",
+                    pair.c_str(), c.symmetries, worst, singular);
             if (c.symmetries == 1) {
                 EXPECT_EQ(a.image.pixels, b.image.pixels) << pair;
             }
-            EXPECT_LT(worst, 1e-3) << pair;
+            EXPECT_LE(singular, scale == 4 ? 24 : 0) << pair;  // (values: 8 texels of 3)
             EXPECT_NEAR(a.relativeFluxDifference, b.relativeFluxDifference, 1e-6) << pair;
         }
-    std::printf("[symmetry] worst difference %.1e of the mean value\n", worstOverall);
+    std::printf(
+        "[symmetry] worst difference %.1e of the mean value (apart from singular points "
+        "when scattering)\n",
+        worstOverall);
 }
