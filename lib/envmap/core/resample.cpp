@@ -2232,11 +2232,12 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
     };
     res->image = Image::uninitialized(to.width(), to.height(), nc, src.channelNames);
     res->image.metadata = src.metadata;
+    // Both paths compute one texel per orbit of the grids' shared symmetries.
+    std::vector<GridSymmetry> syms = gridSymmetries(from, to);
+    if (!opt.useSymmetry) syms.resize(1);
     if (maxThreads < 1) {
         // Too little memory for the scatter's sums (the source is not many times finer
         // than the output): gather, one output row at a time.
-        std::vector<GridSymmetry> syms = gridSymmetries(from, to);
-        if (!opt.useSymmetry) syms.resize(1);
         const AreaGather ag(src, from, to, std::move(syms));
         const int blockRows = 8, blocks = (to.height() + blockRows - 1) / blockRows;
         std::atomic<int> next{0};
@@ -2251,8 +2252,6 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
         return true;
     }
     ExactArea ea(src, from, to, threads, maxAbs);
-    std::vector<GridSymmetry> syms = gridSymmetries(from, to);
-    if (!opt.useSymmetry) syms.resize(1);
     ea.setSymmetries(std::move(syms));
     const int chunkRows = 8, chunks = (src.height + chunkRows - 1) / chunkRows;
     std::vector<std::vector<std::int64_t>> acc(maxThreads);

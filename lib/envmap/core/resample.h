@@ -40,10 +40,11 @@ struct ResampleOptions {
     // (resample.cpp). true evaluates every texel and tap exactly: a reference, about 2.5x
     // slower.
     bool exactMap = false;
-    // The gather (exact filter below about 9x minification) computes one footprint per
-    // orbit of the symmetries the two grids share (lat-long <-> cube: 16) and maps its
-    // weights to the others. false computes every texel's own footprint: a reference for
-    // tests, the same to about 1e-5 relative.
+    // The exact paths compute one texel per orbit of the symmetries the two grids share
+    // (lat-long <-> cube: 16) and map its weights to the others: the gather one output
+    // footprint, the scatter one source texel's split. false computes every texel: a
+    // reference for tests (the same to 3e-4 of the mean value gathering, 2e-7 scattering,
+    // apart from sub-texels at singular points).
     bool useSymmetry = true;
     // Called with the fraction of output rows done, from worker threads (serialize inside).
     std::function<void(double)> progress;
