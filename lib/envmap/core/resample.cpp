@@ -1037,20 +1037,29 @@ class ExactArea {
         std::vector<Vertex> top(w + 1), bottom(w + 1);
         std::vector<Piece> pieces;
         bool haveBottom = false;
-        // The cell's image under symmetry g.
-        auto image = [&](size_t g, size_t cell) -> size_t {
-            if (g == 0) return cell;
+        // The cell's images under the symmetries, kept for the last cell asked (runs of
+        // texels ask for the same one).
+        std::vector<size_t> images(ng);
+        long long imagesOf = -1;
+        auto imagesOfCell = [&](size_t cell) -> const std::vector<size_t>& {
+            if (static_cast<long long>(cell) == imagesOf) return images;
             const int ci = static_cast<int>(cell % ow_), cj = static_cast<int>(cell / ow_);
-            int oi, oj;
-            syms_[g].out[chartOf_[cell]].apply(ci, cj, &oi, &oj);
-            return static_cast<size_t>(oj) * ow_ + oi;
+            images[0] = cell;
+            for (size_t g = 1; g < ng; ++g) {
+                int oi, oj;
+                syms_[g].out[chartOf_[cell]].apply(ci, cj, &oi, &oj);
+                images[g] = static_cast<size_t>(oj) * ow_ + oi;
+            }
+            imagesOf = static_cast<long long>(cell);
+            return images;
         };
         // A share `factor` (a fraction of the texel's solid angle) of the current texel,
         // and of each of its images, to the cell and its images.
         auto put = [&](size_t cell, double factor) {
+            const std::vector<size_t>& img = imagesOfCell(cell);
             for (size_t g = 0; g < ng; ++g) {
                 for (int k = 0; k < nc_; ++k) share[k] = double(vals[g][k]) * factor * scale[g];
-                add(image(g, cell), share.data());
+                add(img[g], share.data());
             }
         };
         for (int j = j0; j < j1; ++j) {
@@ -1090,8 +1099,9 @@ class ExactArea {
                 const long long cell = top[i].cell;
                 if (!partial && !chartEdge && cell >= 0 && cell == top[i + 1].cell &&
                     cell == bottom[i + 1].cell && cell == bottom[i].cell) {
+                    const std::vector<size_t>& img = imagesOfCell(static_cast<size_t>(cell));
                     for (size_t g = 0; g < ng; ++g) {
-                        const long long c = static_cast<long long>(image(g, size_t(cell)));
+                        const long long c = static_cast<long long>(img[g]);
                         double* r = &run[g * nc_];
                         if (c != runCell[g]) {
                             if (runCell[g] >= 0) add(static_cast<size_t>(runCell[g]), r);
@@ -1460,7 +1470,7 @@ class ExactArea {
 // gradient), which every symmetry maps to its image texel, the moments turned by the
 // symmetry's linear part. The images of one block's texels are gathered one symmetry at a
 // time, so the source texels read together lie together. The output is then exactly
-// equivariant; the direct path differs from it (1e-4 of the mean at worst) only where
+// equivariant; the direct path differs from it (3e-4 of the mean at worst) only where
 // sub-texels are point-sampled, which are not exactly mirror-symmetric there.
 //
 // Each output texel is computed by one thread in a fixed order: results do not depend on
@@ -1480,6 +1490,14 @@ constexpr int kGatherMaxDepth = 6;
 // split.
 constexpr double kGatherExtent = 24.0;
 
+// The Barth-Jespersen factor that keeps a texel's linear reconstruction (value c, slopes
+// whose largest excursion over the texel is ext) within [lo, hi]; 0 where ext is (lim is 0
+// there, so no division by zero and no branch).
+inline float limiterFactor(float c, float lo, float hi, float ext) {
+    const float lim = std::min(ext, std::min(hi - c, c - lo));
+    return lim / std::max(ext, std::numeric_limits<float>::min());
+}
+
 // The limited gradients (AreaGather::spanGradient) of a span of N texels of NC channels
 // whose four neighbours all exist: v the span's first value, row the stride between rows.
 // Written for the vectorizer (fixed trip count, no aliasing, no branch).
@@ -1491,10 +1509,7 @@ void interiorSpanGradient(const float* __restrict v, long long row, float* __res
         const float sx = 0.5f * (p0 - m0), sy = 0.5f * (p1 - m1);
         const float lo = std::min(std::min(std::min(c, m0), std::min(p0, m1)), p1);
         const float hi = std::max(std::max(std::max(c, m0), std::max(p0, m1)), p1);
-        const float ext = 0.5f * (std::abs(sx) + std::abs(sy));
-        // (lim is 0 where ext is: no division by zero)
-        const float lim = std::min(ext, std::min(hi - c, c - lo));
-        const float phi = lim / std::max(ext, std::numeric_limits<float>::min());
+        const float phi = limiterFactor(c, lo, hi, 0.5f * (std::abs(sx) + std::abs(sy)));
         gx[k] = phi * sx, gy[k] = phi * sy;
     }
 }
@@ -1862,7 +1877,7 @@ class AreaGather {
     }
 
     // The output square at o (side `size`, chart oc) with edges e[] (top and bottom left to
-    // right, right and left top to bottom): its integral added to sum.
+    // right, right and left top to bottom): its taps added to the current texel's.
     void square(Vec2 o, double size, int oc, const EdgeLine* const* e, int depth,
                 Cache& cache) const {
         bool resolved = true;
@@ -2128,9 +2143,8 @@ class AreaGather {
                     if (m) lo = std::min(lo, m[k]), hi = std::max(hi, m[k]);
                     if (p) lo = std::min(lo, p[k]), hi = std::max(hi, p[k]);
                 }
-                const float ext = 0.5f * (std::abs(sd[0]) + std::abs(sd[1]));
-                const float lim = std::min(ext, std::min(hi - c, c - lo));
-                const float phi = lim / std::max(ext, std::numeric_limits<float>::min());
+                const float phi =
+                    limiterFactor(c, lo, hi, 0.5f * (std::abs(sd[0]) + std::abs(sd[1])));
                 gx[t * nc_ + k] = phi * sd[0], gy[t * nc_ + k] = phi * sd[1];
             }
         }
