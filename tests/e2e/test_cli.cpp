@@ -163,6 +163,7 @@ TEST(Cli, GraceProbeMatchesHdrShopCross) {
     Image physical = convert("", "cross_gl.hdr"), theirs = readImage(cross),
           exact = convert(" --convention hdrshop --filter exact", "cross_exact.hdr");
     const double exactFlux = flux;
+    const Image fast = convert(" --convention hdrshop --filter fast", "cross_fast.hdr");
     ASSERT_EQ(ours.width, theirs.width);
     ASSERT_EQ(ours.height, theirs.height);
     auto L = makeLayout(
@@ -176,23 +177,29 @@ TEST(Cli, GraceProbeMatchesHdrShopCross) {
                  tGl = toneRmse(physical, theirs, *L, &faces);
     const double eExact = relRmse(exact, theirs, *L, &faces),
                  tExact = toneRmse(exact, theirs, *L, &faces);
+    const double eFast = relRmse(fast, theirs, *L, &faces),
+                 tFast = toneRmse(fast, theirs, *L, &faces);
     std::printf(
         "[e2e] grace_probe (angular) -> vcross vs HDR Shop grace_cross: --convention hdrshop "
         "rel. RMSE %.4f, tone-mapped %.4f; default gl (mirror image) %.4f, %.4f\n",
         e, t, eGl, tGl);
     // The probe is about 1:1 with the cross near the disc's centre (the +Z face): the
-    // mip-map filter takes one bilinear tap there; HDR Shop's tiles are the average of the
-    // bilinear reconstruction over each texel (0.3% from a 4x4-supersampled one on +Z); the
-    // exact filter integrates the texel's footprint over the sharper limited-linear
-    // reconstruction (8.9% from HDR Shop on +Z, 5.5% overall: the photograph's detail at
-    // one texel), and keeps the flux exact.
+    // mip-map filter (fast) takes one bilinear tap there; HDR Shop's tiles are the average
+    // of the bilinear reconstruction over each texel (0.3% from a 4x4-supersampled one on
+    // +Z); the area filter (gathering here, as exact) integrates the texel's footprint over
+    // the sharper limited-linear reconstruction (8.9% from HDR Shop on +Z, 5.5% overall:
+    // the photograph's detail at one texel; against known truth it is the closer, see
+    // ExactGather.BeatsTheMipMapFilterOnEveryFaceOfAProbeCross), and keeps the flux exact.
     std::printf(
         "[e2e] the same with --filter exact: rel. RMSE %.4f, tone-mapped %.4f; relative flux "
-        "difference %.1e (area filter %.1e)\n",
-        eExact, tExact, exactFlux, areaFlux);
+        "difference %.1e (area filter %.1e); --filter fast %.4f, %.4f\n",
+        eExact, tExact, exactFlux, areaFlux, eFast, tFast);
     EXPECT_LT(exactFlux, 1e-6);
+    EXPECT_LT(areaFlux, 1e-6);
     EXPECT_LT(tExact, 0.01);
-    EXPECT_LT(e, 0.05);
+    EXPECT_LT(e, 0.06);  // measured 0.0545, as exact
+    EXPECT_LT(eFast, 0.05);
+    EXPECT_LT(tFast, 0.01);
     EXPECT_LT(t, 0.01);
     EXPECT_GT(tGl, 10 * t);
 }

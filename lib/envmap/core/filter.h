@@ -1,17 +1,19 @@
 // Reconstruction/integration filters of the resampler.
-//   area     (default) box over the output texel's solid angle. When minifying by about
-//            9x in pixels or more, the exact integral: every source texel, piecewise
-//            constant, split among the output texels by its exact overlap with each
-//            (resample.cpp, "exact area filter"); otherwise the same as fast. In camera
-//            lookups (lookup.h) the same as fast;
-//   exact    the exact area integral at every ratio: as area when minifying that much,
-//            else each output texel's footprint clipped against the source's texels
-//            (resample.cpp, "gathering"), flux conserved to rounding except at folds
-//            and rims. About 2x the time of fast at 1:1 between lat-long and cube (one
-//            footprint per orbit of their 16 shared symmetries), 3.5x from a light probe,
-//            about 10x where the grids share no symmetry. A source holding NaN or
-//            infinity takes the fast path (both exact filters). In camera lookups the
-//            same as fast;
+//   area     (default) box over the output texel's solid angle, exact. When minifying by
+//            about 9x in pixels or more: every source texel, piecewise constant, split
+//            among the output texels by its exact overlap with each (resample.cpp, "exact
+//            area filter"). Below that, from a lat-long (not edge-sampled), cube (with
+//            face rectangles), light-probe or mirror-ball source into any layout but an
+//            edge-sampled cube: each output texel's footprint clipped against the source's
+//            texels (resample.cpp, "gathering"), about 2x the time of fast at 1:1 between
+//            lat-long and cube. Elsewhere the same as fast (there the gather's pieces
+//            measure solid angle to 1e-4 only: folds, rims, texels across face edges). In
+//            camera lookups (lookup.h) the same as fast;
+//   exact    the exact area integral at every ratio and between every pair: as area, and
+//            gathering where area falls back to fast; flux conserved to rounding except at
+//            folds and rims. About 3.5x the time of fast from a light probe, about 10x where
+//            the grids share no symmetry. A source holding NaN or infinity takes the fast
+//            path (both exact filters). In camera lookups the same as fast;
 //   fast     box over the output texel's solid angle, approximately: stratified samples
 //            over the texel, each weighted by the output's solid-angle density, read from
 //            the pyramid level whose texels match the sample spacing (a mip-map filter);

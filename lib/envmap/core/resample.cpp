@@ -567,6 +567,54 @@ double polygonArea(const Polygon& p, Vec2* centroid) {
     return std::abs(0.5 * a);
 }
 
+// A polygon's area moments: the integrals of 1, x, y, x^2, xy, y^2, y^3 and y^4 over it,
+// about some origin (the y powers for densities of y alone, the lat-long's). Additive over
+// pieces, so a piece's can be found by difference.
+struct Moments {
+    double a = 0, x = 0, y = 0, xx = 0, xy = 0, yy = 0, y3 = 0, y4 = 0;
+    Moments operator-(const Moments& o) const {
+        return {a - o.a, x - o.x, y - o.y, xx - o.xx, xy - o.xy, yy - o.yy, y3 - o.y3, y4 - o.y4};
+    }
+    Moments operator+(const Moments& o) const {
+        return {a + o.a, x + o.x, y + o.y, xx + o.xx, xy + o.xy, yy + o.yy, y3 + o.y3, y4 + o.y4};
+    }
+    // The same moments about the point (cx, cy) of the current frame.
+    Moments about(double cx, double cy) const {
+        const double c2 = cy * cy;
+        return {a,
+                x - cx * a,
+                y - cy * a,
+                xx - 2 * cx * x + cx * cx * a,
+                xy - cx * y - cy * x + cx * cy * a,
+                yy - 2 * cy * y + c2 * a,
+                y3 - 3 * cy * yy + 3 * c2 * y - c2 * cy * a,
+                y4 - 4 * cy * y3 + 6 * c2 * yy - 4 * c2 * cy * y + c2 * c2 * a};
+    }
+};
+
+// Moments of p in the frame whose origin is (ox, oy), orientation-independent (Green's
+// theorem over each edge, the polygon-moment formulas of Steger 1996).
+Moments polygonMoments(const Polygon& p, double ox, double oy) {
+    Moments m;
+    for (int k = 0; k < p.n; ++k) {
+        const Polygon::Point s0 = p.v[k], t0 = p.v[k + 1 == p.n ? 0 : k + 1];
+        const double sx = s0.x - ox, sy = s0.y - oy, tx = t0.x - ox, ty = t0.y - oy;
+        const double c = sx * ty - tx * sy;
+        m.a += c, m.x += (sx + tx) * c, m.y += (sy + ty) * c;
+        m.xx += (sx * sx + sx * tx + tx * tx) * c, m.yy += (sy * sy + sy * ty + ty * ty) * c;
+        m.xy += (2 * sx * sy + sx * ty + tx * sy + 2 * tx * ty) * c;
+        // int y^n dA = -sum (tx - sx) / ((n + 1)(n + 2)) sum_k ty^k sy^(n + 1 - k)
+        const double s2 = sy * sy, t2 = ty * ty, dx = tx - sx;
+        const double p4 = s2 * s2 + sy * s2 * ty + s2 * t2 + sy * ty * t2 + t2 * t2;
+        m.y3 -= dx * p4, m.y4 -= dx * (p4 * ty + s2 * s2 * sy);
+    }
+    const double sign = m.a < 0 ? -1.0 : 1.0;
+    m.a *= 0.5 * sign, m.x *= sign / 6, m.y *= sign / 6;
+    m.xx *= sign / 12, m.yy *= sign / 12, m.xy *= sign / 24;
+    m.y3 *= sign / 20, m.y4 *= sign / 30;
+    return m;
+}
+
 // A grid point of one layout seen in the other: its direction, its position in the grid
 // being clipped against, and the texel holding that position (-1 outside the image).
 struct Vertex {
@@ -607,9 +655,9 @@ class TexelGrid {
         return v;
     }
 
-    // Clips the polygon c[0..n) (n <= 64) against the grid: emit(i, j, chart, area,
-    // centroid) for each piece, the centroid in texel (i, j)'s own coordinates (unwrapped
-    // across the lat-long seam). False, with nothing emitted, when the polygon cannot be
+    // Clips the polygon c[0..n) (n <= 64) against the grid: emit(i, j, chart, moments) for
+    // each piece, its Moments about the centre of texel (i, j) (unwrapped across the
+    // lat-long seam). False, with nothing emitted, when the polygon cannot be
     // clipped as it is: it crosses a chart edge without continued coordinates, spans more
     // than maxExtent pixels, or winds around a lat-long pole (unless `caps`: then it is
     // the cap between its outline and the pole's line, y = 0 or y = h).
@@ -747,25 +795,25 @@ class TexelGrid {
                   ix1 = static_cast<int>(std::floor(xmax));
         const int iy0 = static_cast<int>(std::floor(ymin)),
                   iy1 = static_cast<int>(std::floor(ymax));
-        auto piece = [&](int ix, int iy, double area, Vec2 m) {
-            if (!(area > 0) || iy < 0 || iy >= h_) return;
+        // Moments are taken about (ix0, iy0), so that the coordinates stay small.
+        const double ox = ix0, oy = iy0;
+        auto moments = [&](const Polygon& p) {
+            return p.n >= 3 ? polygonMoments(p, ox, oy) : Moments{};
+        };
+        auto piece = [&](int ix, int iy, const Moments& m) {
+            if (!(m.a > 0) || iy < 0 || iy >= h_) return;
             const int cx = periodicX_ ? ((ix % w_) + w_) % w_ : ix;
             if (cx < 0 || cx >= w_) return;
-            m.x += cx - ix;  // the centroid in the texel's own coordinates
-            emit(cx, iy, ch, area, m);
+            emit(cx, iy, ch, m.about(ix + 0.5 - ox, iy + 0.5 - oy));
         };
         if (ix1 - ix0 + iy1 - iy0 == 1) {
             // One grid line through the polygon (most texels a seam of the output grid
             // crosses): the part below it, and the rest by difference.
             const int axis = ix1 > ix0 ? 0 : 1;
             clipAxis(*q, axis, axis == 0 ? ix1 : iy1, true, &buf[1]);
-            Vec2 mAll, mLo{};
-            const double all = polygonArea(*q, &mAll);
-            const double lo = buf[1].n >= 3 ? polygonArea(buf[1], &mLo) : 0.0, hi = all - lo;
-            piece(ix0, iy0, lo, mLo);
-            if (hi > 1e-12 * all)
-                piece(ix1, iy1, hi,
-                      {(all * mAll.x - lo * mLo.x) / hi, (all * mAll.y - lo * mLo.y) / hi});
+            const Moments all = moments(*q), lo = moments(buf[1]), hi = all - lo;
+            piece(ix0, iy0, lo);
+            if (hi.a > 1e-12 * all.a) piece(ix1, iy1, hi);
             return;
         }
         if (ix1 == ix0 + 1 && iy1 == iy0 + 1) {
@@ -775,26 +823,11 @@ class TexelGrid {
             clipAxis(*q, 0, ix1, true, &buf[1]);
             clipAxis(*q, 1, iy1, true, &buf[2]);
             clipAxis(buf[1], 1, iy1, true, &corner);
-            struct Moment {
-                double a = 0, x = 0, y = 0;  // area and area x centroid
-            };
-            auto moment = [](const Polygon& p) {
-                Moment r;
-                Vec2 m;
-                if (p.n >= 3 && (r.a = polygonArea(p, &m)) > 0) r.x = r.a * m.x, r.y = r.a * m.y;
-                return r;
-            };
-            const Moment all = moment(*q), left = moment(buf[1]), top = moment(buf[2]),
-                         tl = moment(corner);
-            const Moment cells[4] = {tl,
-                                     {top.a - tl.a, top.x - tl.x, top.y - tl.y},
-                                     {left.a - tl.a, left.x - tl.x, left.y - tl.y},
-                                     {all.a - left.a - top.a + tl.a, all.x - left.x - top.x + tl.x,
-                                      all.y - left.y - top.y + tl.y}};
+            const Moments all = moments(*q), left = moments(buf[1]), top = moments(buf[2]),
+                          tl = moments(corner);
+            const Moments cells[4] = {tl, top - tl, left - tl, all - left - top + tl};
             for (int k = 0; k < 4; ++k)
-                if (cells[k].a > 1e-12 * all.a)
-                    piece(ix0 + (k & 1), iy0 + (k >> 1), cells[k].a,
-                          {cells[k].x / cells[k].a, cells[k].y / cells[k].a});
+                if (cells[k].a > 1e-12 * all.a) piece(ix0 + (k & 1), iy0 + (k >> 1), cells[k]);
             return;
         }
         const Polygon* rest = q;
@@ -821,9 +854,7 @@ class TexelGrid {
                     cell = &cellBuf;
                 }
                 if (cell->n < 3) continue;
-                Vec2 m;
-                const double area = polygonArea(*cell, &m);
-                piece(ix, iy, area, m);
+                piece(ix, iy, moments(*cell));
             }
         }
     }
@@ -1398,9 +1429,9 @@ class ExactArea {
     // The quadrilateral c[] of output positions clipped against the output grid: pieces
     // with unnormalized weights (area x area element) appended; false as TexelGrid::clip.
     bool clip(const Vertex* c, std::vector<Piece>& pieces) const {
-        return grid_.clip(c, 4, [&](int i, int j, int ch, double area, Vec2 m) {
-            const double rho = density(i, j, ch, m);
-            if (rho > 0) pieces.push_back({static_cast<size_t>(j) * ow_ + i, area * rho});
+        return grid_.clip(c, 4, [&](int i, int j, int ch, const Moments& m) {
+            const double rho = density(i, j, ch, {i + 0.5 + m.x / m.a, j + 0.5 + m.y / m.a});
+            if (rho > 0) pieces.push_back({static_cast<size_t>(j) * ow_ + i, m.a * rho});
         });
     }
 
@@ -1576,8 +1607,10 @@ class AreaGather {
     struct Texel {
         int i, j, chart;
         size_t begin, end;
+        // Its solid angle; for a texel partly outside the valid region, the sum of its
+        // taps' weights (the valid part as the footprint's pieces and samples measure it).
         double omega;
-        bool partial;  // partly outside the valid region: its images' own solid angles
+        bool partial;
     };
 
     // One thread's working memory, reused across its rows: source texels' densities (by
@@ -1590,17 +1623,18 @@ class AreaGather {
               key(kSpanSlots, -1),
               values(kSpanSlots * stride),
               densityKey(kSlots, -1),
-              densities(kSlots * 3) {}
+              densities(kSlots * 6) {}
         size_t stride;
         std::vector<long long> key;
         std::vector<float> values;  // per span of kSpan texels: x slopes, then y slopes
         std::vector<long long> densityKey;
-        std::vector<double> densities;  // rho, d rho / dx, d rho / dy
+        std::vector<double> densities;  // per texel: its density model (pieceSolidAngle)
         std::vector<Vertex> top, bottom;
         EdgeRow topEdges, bottomEdges;
         std::vector<Tap> taps;
         std::vector<Texel> texels;
-        size_t first = 0;  // the current texel's first tap
+        size_t first = 0;      // the current texel's first tap
+        bool sampled = false;  // the current texel has point-sampled sub-texels
     };
 
     AreaGather(const Image& src, const Layout& from, const Layout& to,
@@ -1658,14 +1692,26 @@ class AreaGather {
             // The lat-long's area element depends on the row alone: each row's exact texel
             // solid angle and the element's slope across the row.
             const int w = from.width(), h = from.height();
-            rowRho_.resize(h), rowSlope_.resize(h);
+            // The element is A cos(lat) with lat linear in y, rho(y + t) = A cos(c + b t): b
+            // and rho' follow exactly from rho at y and a quarter texel either side
+            // (rho(y + h) + rho(y - h) = 2 rho(y) cos(b h), rho(y + h) - rho(y - h) =
+            // 2 rho'(y) sin(b h) / b), then rho'' = -b^2 rho and so on: its Taylor series to
+            // the fourth order about each row's centre line, whose remainder is below 1e-9
+            // of the row's solid angle for h >= 16.
+            rowRho_.resize(h), rowSlope_.resize(h), rowDensity_.resize(5 * size_t(h));
             std::vector<double> om(w);
+            constexpr double q = 0.25;
             for (int j = 0; j < h; ++j) {
                 from.rowSolidAngles(j, om.data());
-                const Vec2 c{0.5 * w, j + 0.5};
-                rowRho_[j] = om[w / 2];
-                rowSlope_[j] =
-                    2 * (from.areaElement({c.x, c.y + 0.25}) - from.areaElement({c.x, c.y - 0.25}));
+                const double x = 0.5 * w, y = j + 0.5, r0 = from.areaElement({x, y});
+                const double rm = from.areaElement({x, y - q}), rp = from.areaElement({x, y + q});
+                const double bq = r0 > 0 ? std::acos(std::min(1.0, 0.5 * (rp + rm) / r0)) : 0.0;
+                const double d1 = (rp - rm) / (2 * q) * (bq > 1e-12 ? bq / std::sin(bq) : 1.0);
+                const double b2 = bq * bq / (q * q);
+                double* rd = &rowDensity_[5 * size_t(j)];
+                rd[0] = om[w / 2], rd[1] = d1, rd[2] = -b2 * r0, rd[3] = -b2 * d1,
+                rd[4] = b2 * b2 * r0;
+                rowRho_[j] = om[w / 2], rowSlope_[j] = d1;
             }
         }
     }
@@ -1753,10 +1799,16 @@ class AreaGather {
                 leftDone = true;
                 topEdges.get(i, &edges[0]), bottomEdges.get(i, &edges[2]);
                 const EdgeLine* e[4] = {&edges[0], &edges[1], &edges[2], &edges[3]};
-                cache.first = cache.taps.size();
+                cache.first = cache.taps.size(), cache.sampled = false;
                 square({double(i), double(j)}, 1.0, ch, e, 0, cache);
-                cache.texels.push_back(
-                    {i, j, ch, cache.first, cache.taps.size(), om[i], partialOut(i, j)});
+                const bool partial = partialOut(i, j) || cache.sampled;
+                double omega = om[i];
+                if (partial) {
+                    omega = 0;
+                    for (size_t k = cache.first; k < cache.taps.size(); ++k)
+                        omega += cache.taps[k].a;
+                }
+                cache.texels.push_back({i, j, ch, cache.first, cache.taps.size(), omega, partial});
             }
             // Each symmetry's images of the texels computed so far, one symmetry at a time
             // (the source texels one of them reads lie together, so their gradients are
@@ -1768,15 +1820,16 @@ class AreaGather {
                         g.out[t.chart].apply(t.i, t.j, &oi, &oj);
                         // (An image of a rim texel whose solid angle rounds to 0 belongs to
                         // its own row's zeroing, not to this orbit.)
-                        const double omega = t.partial ? to_.texelSolidAngle(oi, oj) : t.omega;
-                        if (!(omega > 0)) continue;
+                        if (t.partial && !(to_.texelSolidAngle(oi, oj) > 0)) continue;
+                        const double omega = t.omega;
                         const Tap *b = cache.taps.data() + t.begin, *e = cache.taps.data() + t.end;
                         if (nc_ == 3)
                             gatherTexel<3>(b, e, g, sum.data(), cache);
                         else
                             gatherTexel<0>(b, e, g, sum.data(), cache);
                         float* o = out.at(oi, oj);
-                        for (int k = 0; k < nc_; ++k) o[k] = static_cast<float>(sum[k] / omega);
+                        const double inv = omega > 0 ? 1 / omega : 0.0;
+                        for (int k = 0; k < nc_; ++k) o[k] = static_cast<float>(sum[k] * inv);
                     }
                 cache.taps.clear(), cache.texels.clear();
             }
@@ -1894,9 +1947,7 @@ class AreaGather {
             double orientation = 1;
             if (grid_.clip(
                     poly, n,
-                    [&](int i, int j, int ch, double area, Vec2 m) {
-                        piece(i, j, ch, area, m, cache);
-                    },
+                    [&](int i, int j, int ch, const Moments& m) { piece(i, j, ch, m, cache); },
                     kGatherExtent, true, &orientation)) {
                 for (int k = 0; k < 4; ++k) bulge(*e[k], k < 2 ? orientation : -orientation, cache);
                 return;
@@ -1965,6 +2016,7 @@ class AreaGather {
     // on the edge of the output's valid region is weighted by its valid fraction (4x4
     // points) and sampled at their mean.
     void point(Vec2 q, double size, int oc, Cache& cache) const {
+        cache.sampled = true;
         double fraction = 1;
         if (outMaybePartial_ && !(to_.inside({q.x - 0.5 * size, q.y - 0.5 * size}) &&
                                   to_.inside({q.x + 0.5 * size, q.y - 0.5 * size}) &&
@@ -1990,28 +2042,40 @@ class AreaGather {
             linear ? w * (p.y - j - 0.5) : 0.0);
     }
 
-    // Piece of source texel (i, j), chart ch: `area` px^2 with centroid m (texel coordinates).
-    void piece(int i, int j, int ch, double area, Vec2 m, Cache& cache) const {
+    // Piece of source texel (i, j), chart ch, with moments m about the texel's centre (px).
+    // Its solid angle integrates the texel's quadratic density model; its gradient moments
+    // use the texel's mean density, so that they sum to zero over the texel.
+    void piece(int i, int j, int ch, const Moments& m, Cache& cache) const {
         if (maybePartial_ && from_.texelPartial(i, j)) {
             Vec3 d;
-            add(cache, i, j, ch, false, area * from_.tap(m, ch, &d), 0.0, 0.0);
+            add(cache, i, j, ch, false,
+                m.a * from_.tap({i + 0.5 + m.x / m.a, j + 0.5 + m.y / m.a}, ch, &d), 0.0, 0.0);
             return;
         }
-        if (area > 1 - 1e-9) {  // the whole texel: its solid angle, no slope or gradient term
-            add(cache, i, j, ch, false, rowRho_.empty() ? density(i, j, cache)[0] : rowRho_[j], 0.0,
-                0.0);
+        const double* md = rowRho_.empty() ? density(i, j, cache) : &rowDensity_[5 * size_t(j)];
+        if (m.a > 1 - 1e-9) {  // the whole texel: its solid angle, no slope or gradient term
+            add(cache, i, j, ch, false, md[0], 0.0, 0.0);
             return;
         }
-        const double dx = m.x - i - 0.5, dy = m.y - j - 0.5;
-        double rho = 0, sx = 0, sy = 0;
-        if (!rowRho_.empty()) {
-            rho = rowRho_[j], sy = rowSlope_[j];
-        } else {
-            const double* md = density(i, j, cache);
-            rho = md[0], sx = md[1], sy = md[2];
-        }
-        const double wg = area * rho;
-        add(cache, i, j, ch, true, area * (rho + sx * dx + sy * dy), wg * dx, wg * dy);
+        add(cache, i, j, ch, true, rowRho_.empty() ? pieceSolidAngle(md, m) : rowSolidAngle(md, m),
+            md[0] * m.x, md[0] * m.y);
+    }
+
+    // A lat-long piece's solid angle from its row's series rd = {mean, d1 .. d4} (the
+    // derivatives of the element along y): sum d_n / n! int dy^n, the constant term set so
+    // that the mean over the texel (int dy^2 = 1/12, int dy^4 = 1/80) is the row's exact one.
+    static double rowSolidAngle(const double* rd, const Moments& m) {
+        const double c = rd[0] - rd[2] / 24 - rd[4] / 1920;
+        return c * m.a + rd[1] * m.y + rd[2] / 2 * m.yy + rd[3] / 6 * m.y3 + rd[4] / 24 * m.y4;
+    }
+
+    // The integral over a piece (moments m about the texel centre) of the density model
+    // md: rho(d) = c + g . d + d^T H d / 2, its mean over the texel md[0] (the texel's
+    // exact solid angle), so c = md[0] - (Hxx + Hyy) / 24; md = {mean, gx, gy, Hxx, Hxy, Hyy}.
+    static double pieceSolidAngle(const double* md, const Moments& m) {
+        const double c = md[0] - (md[3] + md[5]) / 24;
+        return c * m.a + md[1] * m.x + md[2] * m.y +
+               0.5 * (md[3] * m.xx + 2 * md[4] * m.xy + md[5] * m.yy);
     }
 
     // Adds a tap to the current texel's, merged with a recent one on the same source texel
@@ -2076,20 +2140,33 @@ class AreaGather {
     }
     bool partialOut(int i, int j) const { return outMaybePartial_ && to_.texelPartial(i, j); }
 
-    // Source texel (i, j)'s density (solid angle per pixel^2), linear: the mean, which is
-    // the texel's exact solid angle, and slopes from the area element a quarter texel
-    // either side (not for lat-long sources: their rows' tables).
+    // Source texel (i, j)'s density (solid angle per pixel^2), quadratic (pieceSolidAngle):
+    // the mean, which is the texel's exact solid angle, and the slopes and curvatures of the
+    // area element from central differences a quarter texel either side (not for lat-long
+    // sources: their rows' tables).
     const double* density(int i, int j, Cache& cache) const {
         const long long idx = static_cast<long long>(j) * from_.width() + i;
         const size_t slot = static_cast<size_t>(idx) % Cache::kSlots;
-        double* md = cache.densities.data() + slot * 3;
+        double* md = cache.densities.data() + slot * 6;
         if (cache.densityKey[slot] == idx) return md;
         cache.densityKey[slot] = idx;
-        const Vec2 c{i + 0.5, j + 0.5};
-        md[0] = from_.texelSolidAngle(i, j);
-        md[1] = 2 * (from_.areaElement({c.x + 0.25, c.y}) - from_.areaElement({c.x - 0.25, c.y}));
-        md[2] = 2 * (from_.areaElement({c.x, c.y + 0.25}) - from_.areaElement({c.x, c.y - 0.25}));
+        densityModel(from_, {i + 0.5, j + 0.5}, from_.texelSolidAngle(i, j), md);
         return md;
+    }
+
+    // The quadratic density model of a source texel centred at c with solid angle omega
+    // (pieceSolidAngle), from the area element at c and a quarter texel around it.
+    static void densityModel(const Layout& L, Vec2 c, double omega, double* md) {
+        constexpr double h = 0.25;
+        auto rho = [&](double dx, double dy) { return L.areaElement({c.x + dx, c.y + dy}); };
+        const double r0 = rho(0, 0), ym = rho(0, -h), yp = rho(0, h);
+        md[0] = omega;
+        md[2] = (yp - ym) / (2 * h);
+        md[5] = (yp - 2 * r0 + ym) / (h * h);
+        const double xm = rho(-h, 0), xp = rho(h, 0);
+        md[1] = (xp - xm) / (2 * h);
+        md[3] = (xp - 2 * r0 + xm) / (h * h);
+        md[4] = (rho(h, h) - rho(h, -h) - rho(-h, h) + rho(-h, -h)) / (4 * h * h);
     }
 
     // Source texel (i, j)'s limited gradient: x[k] and y[k] the slopes of channel k per
@@ -2186,11 +2263,31 @@ class AreaGather {
     const int nc_, ow_;
     bool maybePartial_ = false, outMultiChart_ = false, outMaybePartial_ = false;
     std::vector<double> rowRho_, rowSlope_;
+    std::vector<double> rowDensity_;  // lat-long sources: each row's density model
     std::vector<GridSymmetry> syms_;
     std::vector<std::array<double, 4>> rects_;  // multi-chart sources' chart rectangles
     int spans_ = 0;                             // spans of kSpan texels per source row
     std::vector<int> rowLo_, rowHi_;            // partial sources' whole texels per row
 };
+
+// Whether the gather's pieces measure solid angle to about 1e-6 between these layouts, so
+// that it can serve the area filter (constant maps come back constant): from a source whose
+// area element is smooth across every texel of a chart, so that its density model holds,
+// and whose texels are small enough for it.
+// Not from OpenEXR's edge-sampled cube (its border texels straddle face edges), the
+// octahedral maps (their folds cross texels) or the paraboloid (rim texels): constants come
+// back to 1e-4 there. Not into an edge-sampled cube either: its border texels' footprints
+// cross face edges and are point-sampled, 2.3x the error of the texels inside.
+bool gatherIsExact(const Layout& from, const Layout& to) {
+    const LayoutKind k = from.spec().kind;
+    if (from.spec().edgeSampled() || to.spec().edgeSampled()) return false;
+    // The lat-long's density is exact (rowSolidAngle); the others' quadratic model leaves a
+    // third-order remainder, below 1e-6 of a texel's solid angle where texels subtend 1.4
+    // degrees or less (64-px faces, 256-px discs; 16-px faces: 7e-5).
+    if (k == LayoutKind::LatLong) return true;
+    if (k == LayoutKind::Cube) return from.spec().size() >= 64;
+    return (k == LayoutKind::Angular || k == LayoutKind::MirrorBall) && from.spec().size() >= 256;
+}
 
 // The exact area filters when they apply: every source value finite (else false, and the
 // mip-map path takes over). Scattering (ExactArea) where its per-thread fixed-point sums
@@ -2200,7 +2297,8 @@ class AreaGather {
 // for the area filter.
 bool exactArea(const Image& src, const Layout& from, const Layout& to, int threads,
                const ResampleOptions& opt, ResampleResult* res) {
-    const bool gather = opt.filter == Filter::Exact;
+    const bool gather =
+        opt.filter == Filter::Exact || (opt.filter == Filter::Area && gatherIsExact(from, to));
     const size_t inValues = src.pixels.size();
     const size_t outValues = static_cast<size_t>(to.width()) * to.height() * src.channels;
     const size_t budget = inValues * sizeof(float) / 3;

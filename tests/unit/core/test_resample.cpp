@@ -749,9 +749,11 @@ TEST(ExactGather, ConvergesToABruteForceIntegralOfTheSourceTexels) {
 
 TEST(ExactGather, ReachesTheFloorOfAnExactIntegralAt2xAnd1to1) {
     // Where the scatter declines: lat-long source texels of 0.70 and 1.41 degrees to 64-px
-    // faces (1.41 degrees at a face's centre). The default area filter is the mip-map filter
-    // at these ratios; its error is printed beside.
-    expectAtTheFloor({{256, 64, "2x"}, {128, 64, "1:1"}}, 8, exactFilter(), ResampleOptions{});
+    // faces (1.41 degrees at a face's centre). The default area filter gathers here (as the
+    // exact filter does); the mip-map filter's error is printed beside.
+    ResampleOptions fast;
+    fast.filter = Filter::Fast;
+    expectAtTheFloor({{256, 64, "2x"}, {128, 64, "1:1"}}, 8, ResampleOptions{}, fast);
 }
 
 TEST(ExactGather, MagnificationIsSmoothAndKeepsTheRange) {
@@ -804,8 +806,10 @@ TEST(ExactGather, BeatsTheMipMapFilterOnEveryFaceOfAProbeCross) {
     auto to = makeLayout(
         LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::HDRShop, CubeArrangement::VCross));
     const Image src = rasterize(e, *from, 4), ref = rasterize(e, *to, 8);
-    const Image area = resample(src, *from, *to).image;
-    const Image exact = resample(src, *from, *to, exactFilter()).image;
+    ResampleOptions fast;
+    fast.filter = Filter::Fast;
+    const Image area = resample(src, *from, *to, fast).image;
+    const Image exact = resample(src, *from, *to).image;  // the area filter: gathered
     for (int f = 0; f < 6; ++f) {
         double num[2] = {}, den = 0;
         for (int j = 0; j < to->height(); ++j)
@@ -820,7 +824,8 @@ TEST(ExactGather, BeatsTheMipMapFilterOnEveryFaceOfAProbeCross) {
                 }
             }
         const double eArea = std::sqrt(num[0] / den), eExact = std::sqrt(num[1] / den);
-        std::printf("[probe] face %d: area (mip-map) %.4f, exact %.4f\n", f, eArea, eExact);
+        std::printf("[probe] face %d: fast (mip-map) %.4f, area (gathered) %.4f\n", f, eArea,
+                    eExact);
         EXPECT_LT(eExact, eArea) << "face " << f;
     }
 }
