@@ -1468,7 +1468,9 @@ class ExactArea {
 // The exact area filter where the source is not much finer than the output (1:1, 2x and
 // magnification), by gathering: each output texel's footprint is mapped into the source
 // and clipped against the source's texel grid, L_o = sum_s W_os / Omega_o, with Omega_o the
-// texel's exact solid angle.
+// texel's exact solid angle. A piece's weight integrates the source texel's density model
+// over it (piece, rowSolidAngle, pieceSolidAngle), whose mean is the texel's exact solid
+// angle.
 //
 // The footprint is the polygon of the texel's edges mapped into the source, each edge a
 // polyline through its mapped corners and midpoint, bisected further where a segment's
@@ -1607,8 +1609,7 @@ class AreaGather {
     struct Texel {
         int i, j, chart;
         size_t begin, end;
-        // Its solid angle; for a texel partly outside the valid region, the sum of its
-        // taps' weights (the valid part as the footprint's pieces and samples measure it).
+        // Its solid angle, or the sum of its taps' weights (byWeights).
         double omega;
         bool partial;
     };
@@ -1637,8 +1638,11 @@ class AreaGather {
         bool sampled = false;  // the current texel has point-sampled sub-texels
     };
 
+    // byWeights: texels at a rim or with point-sampled sub-texels are divided by their
+    // taps' weights, so that constants stay constant there (the area filter); else by
+    // their exact solid angles, so that the flux they carry is kept (the exact filter).
     AreaGather(const Image& src, const Layout& from, const Layout& to,
-               std::vector<GridSymmetry> symmetries)
+               std::vector<GridSymmetry> symmetries, bool byWeights)
         : src_(src),
           from_(from),
           to_(to),
@@ -1646,6 +1650,7 @@ class AreaGather {
           nc_(src.channels),
           ow_(to.width()),
           syms_(std::move(symmetries)),
+          byWeights_(byWeights),
           spans_((from.width() + kSpan - 1) / kSpan) {
         const LayoutKind fk = from.spec().kind, tk = to.spec().kind;
         maybePartial_ = from.spec().edgeSampled() || fk == LayoutKind::Angular ||
@@ -1801,9 +1806,9 @@ class AreaGather {
                 const EdgeLine* e[4] = {&edges[0], &edges[1], &edges[2], &edges[3]};
                 cache.first = cache.taps.size(), cache.sampled = false;
                 square({double(i), double(j)}, 1.0, ch, e, 0, cache);
-                const bool partial = partialOut(i, j) || cache.sampled;
+                const bool partial = partialOut(i, j);
                 double omega = om[i];
-                if (partial) {
+                if (byWeights_ && (partial || cache.sampled)) {
                     omega = 0;
                     for (size_t k = cache.first; k < cache.taps.size(); ++k)
                         omega += cache.taps[k].a;
@@ -1821,7 +1826,8 @@ class AreaGather {
                         // (An image of a rim texel whose solid angle rounds to 0 belongs to
                         // its own row's zeroing, not to this orbit.)
                         if (t.partial && !(to_.texelSolidAngle(oi, oj) > 0)) continue;
-                        const double omega = t.omega;
+                        const double omega =
+                            t.partial && !byWeights_ ? to_.texelSolidAngle(oi, oj) : t.omega;
                         const Tap *b = cache.taps.data() + t.begin, *e = cache.taps.data() + t.end;
                         if (nc_ == 3)
                             gatherTexel<3>(b, e, g, sum.data(), cache);
@@ -2265,6 +2271,7 @@ class AreaGather {
     std::vector<double> rowRho_, rowSlope_;
     std::vector<double> rowDensity_;  // lat-long sources: each row's density model
     std::vector<GridSymmetry> syms_;
+    bool byWeights_ = false;
     std::vector<std::array<double, 4>> rects_;  // multi-chart sources' chart rectangles
     int spans_ = 0;                             // spans of kSpan texels per source row
     std::vector<int> rowLo_, rowHi_;            // partial sources' whole texels per row
@@ -2293,8 +2300,8 @@ bool gatherIsExact(const Layout& from, const Layout& to) {
 // mip-map path takes over). Scattering (ExactArea) where its per-thread fixed-point sums
 // and density model take no more memory than the pyramid the mip-map path would build (a
 // third of the source), which holds where the source has about 9x the output's pixels (one
-// thread; 15x for two); otherwise gathering (AreaGather) for the exact filter, and false
-// for the area filter.
+// thread; 15x for two); otherwise gathering (AreaGather) for the exact filter, and for the
+// area filter where gatherIsExact (else false).
 bool exactArea(const Image& src, const Layout& from, const Layout& to, int threads,
                const ResampleOptions& opt, ResampleResult* res) {
     const bool gather =
@@ -2350,7 +2357,7 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
     if (maxThreads < 1) {
         // Too little memory for the scatter's sums (the source is not many times finer
         // than the output): gather, one output row at a time.
-        const AreaGather ag(src, from, to, std::move(syms));
+        const AreaGather ag(src, from, to, std::move(syms), opt.filter == Filter::Area);
         const int blockRows = 8, blocks = (to.height() + blockRows - 1) / blockRows;
         std::atomic<int> next{0};
         parallelFor(threads, threads, [&](int) {

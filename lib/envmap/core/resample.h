@@ -6,12 +6,14 @@
 // output texels by its exact overlap with each (scattering), so the flux is conserved to
 // rounding.
 //
-// The exact filter elsewhere (2x, 1:1, magnification): each output texel's footprint, its
-// edges mapped into the source, clipped against the source's texels (gathering), integrating
-// a limited piecewise-linear reconstruction of the source; the flux is conserved to rounding
-// except at singular points (folds, disc rims, poles), where sub-texels are point-sampled.
+// Elsewhere (2x, 1:1, magnification), the exact filter for every pair and the area filter
+// from lat-long, cube, light-probe and mirror-ball sources (gatherIsExact in resample.cpp):
+// each output texel's footprint, its edges mapped into the source, clipped against the
+// source's texels (gathering), integrating a limited piecewise-linear reconstruction of the
+// source; the flux is conserved to rounding except at singular points (folds, disc rims,
+// poles), where sub-texels are point-sampled.
 //
-// Otherwise (the fast filter everywhere; the area filter at 1:1 and magnification), for
+// Otherwise (the fast filter everywhere; the area filter where it does not gather), for
 // every output texel: its centre direction D; the footprint of the texel in the source
 // through the Jacobian of the composite map F = pinv(dD/dp_src) * dD/dp_out (source pixels
 // per output pixel); a pyramid level and an n x m sample grid chosen from F's column

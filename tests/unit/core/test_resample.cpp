@@ -535,10 +535,11 @@ TEST(ExactArea, ReachesTheFloorOfAnExactIntegralAtEveryMinification) {
 }
 
 TEST(ExactArea, MagnificationStaysSmooth) {
-    // Magnifying, the area filter declines to the mip-map path, whose taps read the bilinear
-    // reconstruction: on smooth lobes magnified 4x it must be no worse than bilinear point
-    // sampling (measured: equal), where the piecewise-constant source the exact filter
-    // integrates when minifying would be blocky (5.8x bilinear's error).
+    // Magnifying, the area filter gathers over the limited piecewise-linear reconstruction:
+    // on smooth lobes magnified 4x it must be no worse than bilinear point sampling
+    // (measured: 1.93e-3 against 4.92e-3; the mip-map path equals bilinear), where the
+    // piecewise-constant source the scatter integrates when minifying would be blocky
+    // (5.8x bilinear's error).
     auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 64));
     auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 128));
     const Image src = rasterize(vmfEnv(), *from, 8), ref = rasterize(vmfEnv(), *to, 8);
@@ -809,7 +810,7 @@ TEST(ExactGather, BeatsTheMipMapFilterOnEveryFaceOfAProbeCross) {
     ResampleOptions fast;
     fast.filter = Filter::Fast;
     const Image area = resample(src, *from, *to, fast).image;
-    const Image exact = resample(src, *from, *to).image;  // the area filter: gathered
+    const Image exact = resample(src, *from, *to, exactFilter()).image;
     for (int f = 0; f < 6; ++f) {
         double num[2] = {}, den = 0;
         for (int j = 0; j < to->height(); ++j)
@@ -824,8 +825,7 @@ TEST(ExactGather, BeatsTheMipMapFilterOnEveryFaceOfAProbeCross) {
                 }
             }
         const double eArea = std::sqrt(num[0] / den), eExact = std::sqrt(num[1] / den);
-        std::printf("[probe] face %d: fast (mip-map) %.4f, area (gathered) %.4f\n", f, eArea,
-                    eExact);
+        std::printf("[probe] face %d: fast (mip-map) %.4f, exact %.4f\n", f, eArea, eExact);
         EXPECT_LT(eExact, eArea) << "face " << f;
     }
 }
