@@ -4,6 +4,7 @@
 #include <envmap/core/parallel.h>
 #include <envmap/core/pyramid.h>
 #include <envmap/core/resample.h>
+#include <envmap/core/solid_angle.h>
 
 #include <algorithm>
 #include <array>
@@ -570,13 +571,16 @@ double polygonArea(const Polygon& p, Vec2* centroid) {
 // A polygon's area moments: the integrals of 1, x, y, x^2, xy, y^2, y^3 and y^4 over it,
 // about some origin (the y powers for densities of y alone, the lat-long's). Additive over
 // pieces, so a piece's can be found by difference.
+// w: the polygon's exact solid angle where the grid gives it (TexelGrid::flat), else 0.
 struct Moments {
-    double a = 0, x = 0, y = 0, xx = 0, xy = 0, yy = 0, y3 = 0, y4 = 0;
+    double a = 0, x = 0, y = 0, xx = 0, xy = 0, yy = 0, y3 = 0, y4 = 0, w = 0;
     Moments operator-(const Moments& o) const {
-        return {a - o.a, x - o.x, y - o.y, xx - o.xx, xy - o.xy, yy - o.yy, y3 - o.y3, y4 - o.y4};
+        return {a - o.a,   x - o.x,   y - o.y,   xx - o.xx, xy - o.xy,
+                yy - o.yy, y3 - o.y3, y4 - o.y4, w - o.w};
     }
     Moments operator+(const Moments& o) const {
-        return {a + o.a, x + o.x, y + o.y, xx + o.xx, xy + o.xy, yy + o.yy, y3 + o.y3, y4 + o.y4};
+        return {a + o.a,   x + o.x,   y + o.y,   xx + o.xx, xy + o.xy,
+                yy + o.yy, y3 + o.y3, y4 + o.y4, w + o.w};
     }
     // The same moments about the point (cx, cy) of the current frame.
     Moments about(double cx, double cy) const {
@@ -588,7 +592,8 @@ struct Moments {
                 xy - cx * y - cy * x + cx * cy * a,
                 yy - 2 * cy * y + c2 * a,
                 y3 - 3 * cy * yy + 3 * c2 * y - c2 * cy * a,
-                y4 - 4 * cy * y3 + 6 * c2 * yy - 4 * c2 * cy * y + c2 * c2 * a};
+                y4 - 4 * cy * y3 + 6 * c2 * yy - 4 * c2 * cy * y + c2 * c2 * a,
+                w};
     }
 };
 
@@ -634,6 +639,38 @@ class TexelGrid {
         multiChart_ = k == LayoutKind::Cube || k == LayoutKind::Paraboloid;
         double rect[4];
         hasRects_ = L.chartRect(0, &rect[0], &rect[1], &rect[2], &rect[3]);
+        // (Cube faces of 128 px or more take the quadratic density model instead, exact to
+        // 1e-6 there even magnified, and 1.5x faster.)
+        flat_ = (k == LayoutKind::Cube && hasRects_ && rect[2] - rect[0] < 128) ||
+                k == LayoutKind::Octahedral;
+        octahedral_ = k == LayoutKind::Octahedral;
+    }
+
+    // True when straight lines of this grid's pixels are great-circle arcs within each
+    // flat region (a cube's faces; the octahedral square's eight triangles, between its
+    // fold lines u = 0, v = 0 and |u| + |v| = 1) and the clipped pieces carry their exact
+    // solid angle (Moments::w): that of the spherical polygons through their vertices'
+    // directions, region by region.
+    bool flat() const { return flat_; }
+
+    // True when the path a -> m -> b of source positions crosses a fold of the octahedral
+    // square (strictly: touching one is not crossing it), where a footprint's edge has a
+    // kink that no parabola through three of its points follows.
+    bool crossesFold(Vec2 a, Vec2 m, Vec2 b) const {
+        if (!octahedral_) return false;
+        const double k = 2.0 / w_;
+        const Vec2 q[3] = {
+            {k * a.x - 1, k * a.y - 1}, {k * m.x - 1, k * m.y - 1}, {k * b.x - 1, k * b.y - 1}};
+        auto changes = [&](auto f) {
+            bool neg = false, pos = false;
+            for (const Vec2& p : q) {
+                const double v = f(p);
+                neg = neg || v < -1e-9, pos = pos || v > 1e-9;
+            }
+            return neg && pos;
+        };
+        return changes([](Vec2 p) { return p.x; }) || changes([](Vec2 p) { return p.y; }) ||
+               changes([](Vec2 p) { return std::abs(p.x) + std::abs(p.y) - 1; });
     }
 
     const Layout& layout() const { return L_; }
@@ -798,7 +835,10 @@ class TexelGrid {
         // Moments are taken about (ix0, iy0), so that the coordinates stay small.
         const double ox = ix0, oy = iy0;
         auto moments = [&](const Polygon& p) {
-            return p.n >= 3 ? polygonMoments(p, ox, oy) : Moments{};
+            if (p.n < 3) return Moments{};
+            Moments m = polygonMoments(p, ox, oy);
+            if (flat_) m.w = flatSolidAngle(p, ch);
+            return m;
         };
         auto piece = [&](int ix, int iy, const Moments& m) {
             if (!(m.a > 0) || iy < 0 || iy >= h_) return;
@@ -860,9 +900,60 @@ class TexelGrid {
     }
 
   private:
+    // The exact solid angle of polygon p (chart ch) of a flat grid.
+    double flatSolidAngle(const Polygon& p, int ch) const {
+        if (!octahedral_) return regionSolidAngle(p, ch);
+        // Split along the fold lines: the quadrants, then each quadrant's diagonal.
+        const double c = 0.5 * w_;
+        Polygon half, quad, part;
+        double total = 0;
+        for (int sx = 0; sx < 2; ++sx) {
+            clipAxis(p, 0, c, sx == 0, &half);
+            if (half.n < 3) continue;
+            for (int sy = 0; sy < 2; ++sy) {
+                clipAxis(half, 1, c, sy == 0, &quad);
+                if (quad.n < 3) continue;
+                // The diagonal |x - c| + |y - c| = c: ax x + ay y = d with the quadrant's
+                // signs; the inner triangle is ax x + ay y <= d.
+                const double ax = sx == 0 ? -1 : 1, ay = sy == 0 ? -1 : 1;
+                const double d = c + ax * c + ay * c;
+                for (int side = 0; side < 2; ++side) {
+                    const double f = side == 0 ? 1 : -1;
+                    clipLine(quad, f * ax, f * ay, f * d, &part);
+                    if (part.n >= 3) total += regionSolidAngle(part, 0);
+                }
+            }
+        }
+        return total;
+    }
+
+    // The solid angle of polygon p lying within one flat region of chart ch.
+    double regionSolidAngle(const Polygon& p, int ch) const {
+        Vec3 d[Polygon::kMax];
+        for (int k = 0; k < p.n; ++k)
+            d[k] = normalize(L_.extendedDirection({p.v[k].x, p.v[k].y}, ch));
+        return detail::sphericalPolygonArea(d, p.n);
+    }
+
+    // The part of `in` where ax x + ay y <= d (Sutherland-Hodgman).
+    static void clipLine(const Polygon& in, double ax, double ay, double d, Polygon* out) {
+        int n = 0;
+        for (int k = 0; k < in.n; ++k) {
+            const Polygon::Point p = in.v[k], q = in.v[k + 1 == in.n ? 0 : k + 1];
+            const double fp = ax * p.x + ay * p.y - d, fq = ax * q.x + ay * q.y - d;
+            if (fp <= 0 && n < Polygon::kMax) out->v[n++] = p;
+            if (((fp < 0 && fq > 0) || (fp > 0 && fq < 0)) && n < Polygon::kMax) {
+                const double t = fp / (fp - fq);
+                out->v[n++] = {p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)};
+            }
+        }
+        out->n = n;
+    }
+
     const Layout& L_;
     const int w_, h_;
     bool periodicX_ = false, multiChart_ = false, hasRects_ = false;
+    bool flat_ = false, octahedral_ = false;
 };
 
 // A symmetry shared by two texel grids: a rotation or reflection M of the sphere (one of
@@ -1900,6 +1991,7 @@ class AreaGather {
             if (from_.chart(pb) != ch && !from_.extendedPosition(b.d, ch, &pb)) return false;
         }
         if (grid_.periodicX()) pa.x = grid_.unwrap(pa.x, m.p.x), pb.x = grid_.unwrap(pb.x, m.p.x);
+        if (grid_.crossesFold(pa, m.p, pb)) return false;
         const double dx = 0.5 * (pa.x + pb.x) - m.p.x, dy = 0.5 * (pa.y + pb.y) - m.p.y;
         return dx * dx + dy * dy <= kGatherSagitta * kGatherSagitta;
     }
@@ -2063,8 +2155,10 @@ class AreaGather {
             add(cache, i, j, ch, false, md[0], 0.0, 0.0);
             return;
         }
-        add(cache, i, j, ch, true, rowRho_.empty() ? pieceSolidAngle(md, m) : rowSolidAngle(md, m),
-            md[0] * m.x, md[0] * m.y);
+        const double w = grid_.flat()      ? m.w
+                         : rowRho_.empty() ? pieceSolidAngle(md, m)
+                                           : rowSolidAngle(md, m);
+        add(cache, i, j, ch, true, w, md[0] * m.x, md[0] * m.y);
     }
 
     // A lat-long piece's solid angle from its row's series rd = {mean, d1 .. d4} (the
@@ -2279,20 +2373,19 @@ class AreaGather {
 
 // Whether the gather's pieces measure solid angle to about 1e-6 between these layouts, so
 // that it can serve the area filter (constant maps come back constant): from a source whose
-// area element is smooth across every texel of a chart, so that its density model holds,
-// and whose texels are small enough for it.
-// Not from OpenEXR's edge-sampled cube (its border texels straddle face edges), the
-// octahedral maps (their folds cross texels) or the paraboloid (rim texels): constants come
-// back to 1e-4 there. Not into an edge-sampled cube either: its border texels' footprints
-// cross face edges and are point-sampled, 2.3x the error of the texels inside.
+// pieces' solid angles are exact (a lat-long's rows, rowSolidAngle; the flat regions of a
+// cube or an octahedral square, TexelGrid::flat) or whose quadratic density model holds to
+// that (light probes and mirror balls whose texels subtend 1.4 degrees or less: 256 px and
+// more). Not from OpenEXR's edge-sampled cube (its border texels straddle face edges), the
+// equal-area octahedral square (footprints across its curved folds) or the paraboloid (rim
+// texels): constants come back to 1e-4 there. Not into an edge-sampled cube either: its
+// border texels' footprints cross face edges and are point-sampled, 2.3x the error of the
+// texels inside.
 bool gatherIsExact(const Layout& from, const Layout& to) {
     const LayoutKind k = from.spec().kind;
     if (from.spec().edgeSampled() || to.spec().edgeSampled()) return false;
-    // The lat-long's density is exact (rowSolidAngle); the others' quadratic model leaves a
-    // third-order remainder, below 1e-6 of a texel's solid angle where texels subtend 1.4
-    // degrees or less (64-px faces, 256-px discs; 16-px faces: 7e-5).
-    if (k == LayoutKind::LatLong) return true;
-    if (k == LayoutKind::Cube) return from.spec().size() >= 64;
+    if (k == LayoutKind::LatLong || k == LayoutKind::Cube || k == LayoutKind::Octahedral)
+        return true;
     return (k == LayoutKind::Angular || k == LayoutKind::MirrorBall) && from.spec().size() >= 256;
 }
 
