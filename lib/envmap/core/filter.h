@@ -2,14 +2,13 @@
 //   area     (default) box over the output texel's solid angle, exact. When minifying by
 //            about 9x in pixels or more: every source texel, piecewise constant, split
 //            among the output texels by its exact overlap with each (resample.cpp, "exact
-//            area filter"). Below that, from a lat-long (not edge-sampled), cube (with
-//            face rectangles), octahedral, light-probe or mirror-ball (256 px or more)
-//            source into any layout but an edge-sampled cube: each output texel's
-//            footprint clipped against the source's texels (resample.cpp, "gathering"),
-//            about 2x the time of fast at 1:1 between lat-long and cube. Elsewhere the same
-//            as fast (there the gather's pieces measure solid angle to 1e-4 only: curved
-//            folds, rims, texels across face edges). In camera lookups (lookup.h) the same
-//            as fast;
+//            area filter"). Below that, from every source but an edge-sampled one
+//            (OpenEXR's cube and lat-long) or a light probe or mirror ball under 256 px,
+//            into any layout but an edge-sampled one: each output texel's footprint
+//            clipped against the source's texels (resample.cpp, "gathering"), about 2x the
+//            time of fast at 1:1 between lat-long and cube. Elsewhere the same as fast
+//            (there the gather's pieces measure solid angle to 1e-4 only). In camera
+//            lookups (lookup.h) the same as fast;
 //   exact    the exact area integral at every ratio and between every pair: as area, and
 //            gathering where area falls back to fast; flux conserved to rounding except at
 //            folds and rims. About 3.5x the time of fast from a light probe, about 10x where

@@ -644,6 +644,7 @@ class TexelGrid {
         flat_ = (k == LayoutKind::Cube && hasRects_ && rect[2] - rect[0] < 128) ||
                 k == LayoutKind::Octahedral;
         octahedral_ = k == LayoutKind::Octahedral;
+        folded_ = octahedral_ || k == LayoutKind::EqualAreaOctahedral;
     }
 
     // True when straight lines of this grid's pixels are great-circle arcs within each
@@ -653,11 +654,11 @@ class TexelGrid {
     // directions, region by region.
     bool flat() const { return flat_; }
 
-    // True when the path a -> m -> b of source positions crosses a fold of the octahedral
+    // True when the path a -> m -> b of source positions crosses a fold of an octahedral
     // square (strictly: touching one is not crossing it), where a footprint's edge has a
     // kink that no parabola through three of its points follows.
     bool crossesFold(Vec2 a, Vec2 m, Vec2 b) const {
-        if (!octahedral_) return false;
+        if (!folded_) return false;
         const double k = 2.0 / w_;
         const Vec2 q[3] = {
             {k * a.x - 1, k * a.y - 1}, {k * m.x - 1, k * m.y - 1}, {k * b.x - 1, k * b.y - 1}};
@@ -953,7 +954,7 @@ class TexelGrid {
     const Layout& L_;
     const int w_, h_;
     bool periodicX_ = false, multiChart_ = false, hasRects_ = false;
-    bool flat_ = false, octahedral_ = false;
+    bool flat_ = false, octahedral_ = false, folded_ = false;
 };
 
 // A symmetry shared by two texel grids: a rotation or reflection M of the sphere (one of
@@ -2374,19 +2375,18 @@ class AreaGather {
 // Whether the gather's pieces measure solid angle to about 1e-6 between these layouts, so
 // that it can serve the area filter (constant maps come back constant): from a source whose
 // pieces' solid angles are exact (a lat-long's rows, rowSolidAngle; the flat regions of a
-// cube or an octahedral square, TexelGrid::flat) or whose quadratic density model holds to
-// that (light probes and mirror balls whose texels subtend 1.4 degrees or less: 256 px and
-// more). Not from OpenEXR's edge-sampled cube (its border texels straddle face edges), the
-// equal-area octahedral square (footprints across its curved folds) or the paraboloid (rim
-// texels): constants come back to 1e-4 there. Not into an edge-sampled cube either: its
-// border texels' footprints cross face edges and are point-sampled, 2.3x the error of the
-// texels inside.
+// cube or an octahedral square, TexelGrid::flat; the equal-area square's constant density)
+// or whose quadratic density model holds to that (the paraboloid; light probes and mirror
+// balls whose texels subtend 1.4 degrees or less: 256 px and more). Footprints across
+// folds are subdivided (TexelGrid::crossesFold), and texels at rims or with point-sampled
+// sub-texels divided by their taps' weights (byWeights). Not from or into edge-sampled
+// layouts (OpenEXR's cube: border texels straddle face edges, and footprints that cross
+// them are point-sampled, 2.3x the error of the texels inside): constants to 1e-4 there.
 bool gatherIsExact(const Layout& from, const Layout& to) {
     const LayoutKind k = from.spec().kind;
     if (from.spec().edgeSampled() || to.spec().edgeSampled()) return false;
-    if (k == LayoutKind::LatLong || k == LayoutKind::Cube || k == LayoutKind::Octahedral)
-        return true;
-    return (k == LayoutKind::Angular || k == LayoutKind::MirrorBall) && from.spec().size() >= 256;
+    if (k == LayoutKind::Angular || k == LayoutKind::MirrorBall) return from.spec().size() >= 256;
+    return true;
 }
 
 // The exact area filters when they apply: every source value finite (else false, and the

@@ -7,11 +7,11 @@
 // rounding.
 //
 // Elsewhere (2x, 1:1, magnification), the exact filter for every pair and the area filter
-// from lat-long, cube, octahedral, light-probe and mirror-ball sources (gatherIsExact in
-// resample.cpp): each output texel's footprint, its edges mapped into the source, clipped
-// against the source's texels (gathering), integrating a limited piecewise-linear
-// reconstruction of the source; the flux is conserved to rounding except at singular
-// points (folds, disc rims, poles), where sub-texels are point-sampled.
+// for most (not from or into edge-sampled layouts; gatherIsExact in resample.cpp): each output
+// texel's footprint, its edges mapped into the source, clipped against the source's texels
+// (gathering), integrating a limited piecewise-linear reconstruction of the source; the flux is
+// conserved to rounding except at singular points (folds, disc rims, poles), where sub-texels are
+// point-sampled.
 //
 // Otherwise (the fast filter everywhere; the area filter where it does not gather), for
 // every output texel: its centre direction D; the footprint of the texel in the source

@@ -133,18 +133,21 @@ TEST(Resample, EveryPairOfLayoutsMatchesExactTexelAverages) {
 }
 
 TEST(Resample, AreaFilterKeepsConstantsAndFluxAtHalfEqualAndDoubleResolution) {
-    // The area filter gathers below about 9x from lat-long, cube, octahedral and (256 px or
-    // more) disc sources: a constant must come back constant (relative RMSE 1e-6, the
+    // The area filter gathers below about 9x from every source but edge-sampled ones and
+    // discs under 256 px: a constant must come back constant (relative RMSE 1e-6, the
     // check above) with the output at 1/2x, 1x and 2x the comparable size, and the flux of
-    // a rough map kept (measured worst: constant 1.12e-6 and flux 1.4e-8, both for a light
-    // probe magnified 2x into a light probe).
+    // a rough map kept (measured worst: constant 1.12e-6, a light probe magnified 2x into
+    // a light probe; flux 3.3e-7 from the paraboloid, whose rim texels are partial, else
+    // 1.4e-8).
     const std::vector<LayoutSpec> sources = {
         LayoutSpec::withSize(LayoutKind::LatLong, 128),
         LayoutSpec::withSize(LayoutKind::Cube, 32, Convention::GL, CubeArrangement::HCross),
         LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::GL, CubeArrangement::VCross),
         LayoutSpec::withSize(LayoutKind::Octahedral, 160),
         LayoutSpec::withSize(LayoutKind::Angular, 256),
-        LayoutSpec::withSize(LayoutKind::MirrorBall, 256)};
+        LayoutSpec::withSize(LayoutKind::MirrorBall, 256),
+        LayoutSpec::withSize(LayoutKind::Paraboloid, 128),
+        LayoutSpec::withSize(LayoutKind::EqualAreaOctahedral, 128)};
     const std::vector<LayoutSpec> outputs = {
         LayoutSpec::withSize(LayoutKind::LatLong, 128),
         LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::GL, CubeArrangement::HCross),
@@ -178,7 +181,7 @@ TEST(Resample, AreaFilterKeepsConstantsAndFluxAtHalfEqualAndDoubleResolution) {
                 const double e = std::sqrt(num / den);
                 const std::string pair = ss.describe() + " -> " + to->spec().describe();
                 EXPECT_LT(e, 1.5e-6) << pair;
-                EXPECT_LT(r.relativeFluxDifference, 5e-8) << pair;
+                EXPECT_LT(r.relativeFluxDifference, 5e-7) << pair;
                 if (e > worstConst) worstConst = e, constPair = pair;
                 if (r.relativeFluxDifference > worstFlux)
                     worstFlux = r.relativeFluxDifference, fluxPair = pair;
