@@ -633,7 +633,9 @@ struct Vertex {
 // when gathering output texels. Polygons are in its pixel coordinates.
 class TexelGrid {
   public:
-    explicit TexelGrid(const Layout& L) : L_(L), w_(L.width()), h_(L.height()) {
+    // exactPieces: pieces carry their exact solid angle where the grid is flat (the gather's
+    // source grid; the scatter weights its pieces by the output's own density model).
+    TexelGrid(const Layout& L, bool exactPieces) : L_(L), w_(L.width()), h_(L.height()) {
         const LayoutKind k = L.spec().kind;
         periodicX_ = k == LayoutKind::LatLong && !L.spec().edgeSampled();
         multiChart_ = k == LayoutKind::Cube || k == LayoutKind::Paraboloid;
@@ -641,8 +643,8 @@ class TexelGrid {
         hasRects_ = L.chartRect(0, &rect[0], &rect[1], &rect[2], &rect[3]);
         // (Cube faces of 128 px or more take the quadratic density model instead, exact to
         // 1e-6 there even magnified, and 1.5x faster.)
-        flat_ = (k == LayoutKind::Cube && hasRects_ && rect[2] - rect[0] < 128) ||
-                k == LayoutKind::Octahedral;
+        flat_ = exactPieces && ((k == LayoutKind::Cube && hasRects_ && rect[2] - rect[0] < 128) ||
+                                k == LayoutKind::Octahedral);
         octahedral_ = k == LayoutKind::Octahedral;
         folded_ = octahedral_ || k == LayoutKind::EqualAreaOctahedral;
     }
@@ -1097,7 +1099,7 @@ class ExactArea {
         : src_(src),
           from_(from),
           to_(to),
-          grid_(to),
+          grid_(to, false),
           nc_(src.channels),
           ow_(to.width()),
           oh_(to.height()) {
@@ -1738,7 +1740,7 @@ class AreaGather {
         : src_(src),
           from_(from),
           to_(to),
-          grid_(from),
+          grid_(from, true),
           nc_(src.channels),
           ow_(to.width()),
           syms_(std::move(symmetries)),
