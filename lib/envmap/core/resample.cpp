@@ -2144,7 +2144,8 @@ class AreaGather {
     }
 
     // Piece of source texel (i, j), chart ch, with moments m about the texel's centre (px).
-    // Its solid angle integrates the texel's quadratic density model; its gradient moments
+    // Its solid angle: exact on a flat grid (Moments::w), else the integral of the texel's
+    // density model (rowSolidAngle for lat-long rows, pieceSolidAngle). Its gradient moments
     // use the texel's mean density, so that they sum to zero over the texel.
     void piece(int i, int j, int ch, const Moments& m, Cache& cache) const {
         if (maybePartial_ && from_.texelPartial(i, j)) {
