@@ -86,6 +86,20 @@ double relRmse(const Image& a, const Image& ref, const Layout& L) {
     return std::sqrt(num / den);
 }
 
+// Solid-angle-weighted relative RMSE from 1 of channel c of `a`, a constant 1 in the source.
+double constantRelRmse(const Image& a, int c, const Layout& L) {
+    double num = 0, den = 0;
+    std::vector<double> om(L.width());
+    for (int j = 0; j < L.height(); ++j) {
+        L.rowSolidAngles(j, om.data());
+        for (int i = 0; i < L.width(); ++i) {
+            const double e = a.at(i, j)[c] - 1.0;
+            num += om[i] * e * e, den += om[i];
+        }
+    }
+    return std::sqrt(num / den);
+}
+
 struct Case {
     const char* name;
     Environment env;
@@ -169,16 +183,7 @@ TEST(Resample, AreaFilterKeepsConstantsAndFluxAtHalfEqualAndDoubleResolution) {
                 auto to = makeLayout(LayoutSpec::withSize(base.kind, int(base.size() * scale),
                                                           base.convention, base.arrangement));
                 const ResampleResult r = resample(src, *from, *to);
-                double num = 0, den = 0;
-                std::vector<double> om(to->width());
-                for (int j = 0; j < to->height(); ++j) {
-                    to->rowSolidAngles(j, om.data());
-                    for (int i = 0; i < to->width(); ++i) {
-                        const double e = r.image.at(i, j)[1] - 1.0;
-                        num += om[i] * e * e, den += om[i];
-                    }
-                }
-                const double e = std::sqrt(num / den);
+                const double e = constantRelRmse(r.image, 1, *to);
                 const std::string pair = ss.describe() + " -> " + to->spec().describe();
                 EXPECT_LT(e, 1.5e-6) << pair;
                 EXPECT_LT(r.relativeFluxDifference, 5e-7) << pair;
@@ -496,16 +501,7 @@ TEST(ExactArea, ConservesFluxForEveryPairOfLayouts) {
         for (const LayoutSpec& ds : comparableSpecs()) {
             auto to = makeLayout(ds);
             const ResampleResult r = resample(src, *from, *to);
-            double num = 0, den = 0;
-            std::vector<double> om(to->width());
-            for (int j = 0; j < to->height(); ++j) {
-                to->rowSolidAngles(j, om.data());
-                for (int i = 0; i < to->width(); ++i) {
-                    const double e = r.image.at(i, j)[3] - 1.0;
-                    num += om[i] * e * e, den += om[i];
-                }
-            }
-            const double e = std::sqrt(num / den);
+            const double e = constantRelRmse(r.image, 3, *to);
             EXPECT_LT(r.relativeFluxDifference, 1e-7) << ss.describe() << " -> " << ds.describe();
             EXPECT_LT(e, 2.5e-3) << ss.describe() << " -> " << ds.describe();
             worstFlux = std::max(worstFlux, r.relativeFluxDifference);
@@ -718,16 +714,7 @@ void expectFluxForEveryPair(int scale) {
         for (const LayoutSpec& ds : comparableSpecs()) {
             auto to = makeLayout(ds);
             const ResampleResult r = resample(src, *from, *to, exactFilter());
-            double num = 0, den = 0;
-            std::vector<double> om(to->width());
-            for (int j = 0; j < to->height(); ++j) {
-                to->rowSolidAngles(j, om.data());
-                for (int i = 0; i < to->width(); ++i) {
-                    const double e = r.image.at(i, j)[3] - 1.0;
-                    num += om[i] * e * e, den += om[i];
-                }
-            }
-            const double e = std::sqrt(num / den);
+            const double e = constantRelRmse(r.image, 3, *to);
             const std::string pair = ss.describe() + " -> " + ds.describe();
             // Measured worst over the three source sizes: 6.3e-5 and 7.0e-3 from a mirror
             // ball; 3.2e-5 and 1.4e-3 from or to a folded square; otherwise 2.6e-6 and 3e-4
