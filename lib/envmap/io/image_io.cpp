@@ -310,7 +310,7 @@ Temp beginTemp(const std::string& path, const WriteOptions& opt) {
 // Portable float map (PFM): OpenImageIO 2.4 reads PFM but its PNM writer only writes
 // integer PNM, so envmap writes PFM itself: "PF" (RGB) or "Pf" (grey), the size, a negative
 // scale for little-endian, then float rows bottom to top.
-void writePfm(Temp& tmp, const std::string& path, const Image& img, int nc) {
+void writePfm(Temp& tmp, const std::string& path, const Image& img, int nc, int x0, int w) {
     std::FILE* f = std::fopen(tmp.path.c_str(), "wb");
     auto fail = [&](const std::string& why) {
         if (f) std::fclose(f);
@@ -322,12 +322,12 @@ void writePfm(Temp& tmp, const std::string& path, const Image& img, int nc) {
         const uint16_t one = 1;
         return *reinterpret_cast<const uint8_t*>(&one) == 1;
     }();
-    std::fprintf(f, "%s\n%d %d\n%s\n", nc == 3 ? "PF" : "Pf", img.width, img.height,
+    std::fprintf(f, "%s\n%d %d\n%s\n", nc == 3 ? "PF" : "Pf", w, img.height,
                  little ? "-1.0" : "1.0");
-    std::vector<float> row(static_cast<size_t>(img.width) * nc);
+    std::vector<float> row(static_cast<size_t>(w) * nc);
     for (int j = img.height - 1; j >= 0; --j) {
-        for (int i = 0; i < img.width; ++i)
-            for (int c = 0; c < nc; ++c) row[size_t(i) * nc + c] = img.at(i, j)[c];
+        for (int i = 0; i < w; ++i)
+            for (int c = 0; c < nc; ++c) row[size_t(i) * nc + c] = img.at(x0 + i, j)[c];
         if (std::fwrite(row.data(), sizeof(float), row.size(), f) != row.size())
             fail(std::string("write failed: ") + std::strerror(errno));
     }
@@ -337,8 +337,12 @@ void writePfm(Temp& tmp, const std::string& path, const Image& img, int nc) {
     }
 }
 
-// Writes one file to a temporary name; returns that name (not yet renamed).
-Temp writeTemp(const std::string& path, const Image& img, const WriteOptions& opt) {
+// Writes columns [x0, x0 + w) of img (all of it when w < 0) as one file to a temporary
+// name; returns that name (not yet renamed). A region is written in place, with OpenImageIO's
+// strides: a copy of each cube face would cost its size in fresh pages.
+Temp writeTemp(const std::string& path, const Image& img, const WriteOptions& opt, int x0 = 0,
+               int w = -1) {
+    if (w < 0) w = img.width;
     const std::string ext = lowerExt(path);
     const fs::path dir = fs::path(path).parent_path();
     std::error_code ec;
@@ -356,14 +360,14 @@ Temp writeTemp(const std::string& path, const Image& img, const WriteOptions& op
 
     if (ext == ".pfm") {
         Temp tmp = beginTemp(path, opt);
-        writePfm(tmp, path, img, nc);
+        writePfm(tmp, path, img, nc, x0, w);
         return tmp;
     }
     auto out = OIIO::ImageOutput::create(path);
     if (!out)
         throw Error(ErrorKind::Output,
                     path + ": no writer for this file type: " + oneLine(OIIO::geterror()));
-    OIIO::ImageSpec spec(img.width, img.height, nc, toTypeDesc(type));
+    OIIO::ImageSpec spec(w, img.height, nc, toTypeDesc(type));
     spec.channelnames.assign(img.channelNames.begin(), img.channelNames.begin() + nc);
     spec.alpha_channel = -1;
     for (int c = 0; c < nc; ++c)
@@ -385,14 +389,9 @@ Temp writeTemp(const std::string& path, const Image& img, const WriteOptions& op
         throw Error(ErrorKind::Output, path + ": " + oneLine(why));
     };
     if (!out->open(tmp.path, spec)) fail("cannot write: " + out->geterror());
-    bool ok;
-    if (nc == img.channels) {
-        ok = out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data());
-    } else {
-        ok = out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data(),
-                              img.channels * sizeof(float));
-    }
-    if (!ok) fail("write failed: " + out->geterror());
+    const OIIO::stride_t xstride = img.channels * sizeof(float);
+    if (!out->write_image(OIIO::TypeDesc::FLOAT, img.at(x0, 0), xstride, xstride * img.width))
+        fail("write failed: " + out->geterror());
     if (!out->close()) fail("write failed: " + out->geterror());
     return tmp;
 }
@@ -493,7 +492,8 @@ Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info)
                             std::to_string(spec.width) + "x" + std::to_string(spec.height) +
                             " image");
     }
-    Image img(spec.width, spec.height, spec.nchannels);
+    // (The decoder writes every pixel, in parallel: no zero-filling pass first.)
+    Image img = Image::uninitialized(spec.width, spec.height, spec.nchannels);
     for (int c = 0; c < spec.nchannels && c < static_cast<int>(spec.channelnames.size()); ++c)
         if (!spec.channelnames[c].empty()) img.channelNames[c] = spec.channelnames[c];
     for (const auto& p : spec.extra_attribs) {
@@ -624,18 +624,14 @@ Image readSideBySide(const std::vector<std::string>& files, const ReadOptions& o
 void writeSideBySide(const std::vector<std::string>& files, const Image& img,
                      const WriteOptions& opt) {
     const int n = img.width / static_cast<int>(files.size());
-    // Files are encoded in parallel (EXR compression dominates writing), and renamed into
-    // place only when all of them are complete.
+    // Files are encoded in parallel (EXR compression dominates writing), all with the same
+    // pixel type, and renamed into place only when all of them are complete.
+    WriteOptions each = opt;
+    each.type = resolveOutputType(files[0], img, opt);
     std::vector<Temp> temps(files.size());
     try {
-        parallelFor(static_cast<int>(files.size()), 0, [&](int k) {
-            Image part = Image::uninitialized(n, img.height, img.channels, img.channelNames);
-            part.metadata = img.metadata;
-            for (int j = 0; j < img.height; ++j)
-                std::copy(img.at(k * n, j), img.at(k * n, j) + size_t(n) * img.channels,
-                          part.at(0, j));
-            temps[k] = writeTemp(files[k], part, opt);
-        });
+        parallelFor(static_cast<int>(files.size()), 0,
+                    [&](int k) { temps[k] = writeTemp(files[k], img, each, k * n, n); });
     } catch (...) {
         for (Temp& t : temps)
             if (!t.path.empty()) t.discard();
