@@ -1625,12 +1625,13 @@ inline float limiterFactor(float c, float lo, float hi, float ext) {
     return lim / std::max(ext, std::numeric_limits<float>::min());
 }
 
-// The limited gradients (AreaGather::spanGradient) of a span of N texels of NC channels
-// whose four neighbours all exist: v the span's first value, row the stride between rows.
-// Written for the vectorizer (fixed trip count, no aliasing, no branch).
+// The values and limited gradients (AreaGather::spanGradient) of a span of N texels of NC
+// channels whose four neighbours all exist, into g (per texel: values, x slopes, y slopes):
+// v the span's first value, row the stride between rows. The slopes are computed for the
+// vectorizer (fixed trip count, no aliasing, no branch), then interleaved.
 template <int NC, int N>
-void interiorSpanGradient(const float* __restrict v, long long row, float* __restrict gx,
-                          float* __restrict gy) {
+void interiorSpanGradient(const float* __restrict v, long long row, float* __restrict g) {
+    float gx[N * NC], gy[N * NC];
     for (int k = 0; k < N * NC; ++k) {
         const float c = v[k], m0 = v[k - NC], p0 = v[k + NC], m1 = v[k - row], p1 = v[k + row];
         const float sx = 0.5f * (p0 - m0), sy = 0.5f * (p1 - m1);
@@ -1639,6 +1640,11 @@ void interiorSpanGradient(const float* __restrict v, long long row, float* __res
         const float phi = limiterFactor(c, lo, hi, 0.5f * (std::abs(sx) + std::abs(sy)));
         gx[k] = phi * sx, gy[k] = phi * sy;
     }
+    for (int t = 0; t < N; ++t)
+        for (int k = 0; k < NC; ++k) {
+            float* o = g + 3 * NC * t;
+            o[k] = v[NC * t + k], o[NC + k] = gx[NC * t + k], o[2 * NC + k] = gy[NC * t + k];
+        }
 }
 
 class AreaGather {
@@ -1714,14 +1720,16 @@ class AreaGather {
     struct Cache {
         static constexpr size_t kSlots = 1 << 16, kSpanSlots = kSlots / kSpan;
         explicit Cache(int nc)
-            : stride(2 * size_t(kSpan) * nc),
+            : stride(3 * size_t(kSpan) * nc),
               key(kSpanSlots, -1),
               values(kSpanSlots * stride),
               densityKey(kSlots, -1),
               densities(kSlots * 6) {}
         size_t stride;
         std::vector<long long> key;
-        std::vector<float> values;  // per span of kSpan texels: x slopes, then y slopes
+        // Per span of kSpan texels, per texel: its values, x slopes and y slopes (together, so
+        // that a tap reads one cache line).
+        std::vector<float> values;
         std::vector<long long> densityKey;
         std::vector<double> densities;  // per texel: its density model (pieceSolidAngle)
         std::vector<Vertex> top, bottom;
@@ -1923,10 +1931,15 @@ class AreaGather {
                         const double omega =
                             t.partial && !byWeights_ ? to_.texelSolidAngle(oi, oj) : t.omega;
                         const Tap *b = cache.taps.data() + t.begin, *e = cache.taps.data() + t.end;
-                        if (nc_ == 3)
-                            gatherTexel<3>(b, e, g, sum.data(), cache);
+                        const bool single = !grid_.multiChart();
+                        if (nc_ == 3 && single)
+                            gatherTexel<3, true>(b, e, g, sum.data(), cache);
+                        else if (nc_ == 3)
+                            gatherTexel<3, false>(b, e, g, sum.data(), cache);
+                        else if (single)
+                            gatherTexel<0, true>(b, e, g, sum.data(), cache);
                         else
-                            gatherTexel<0>(b, e, g, sum.data(), cache);
+                            gatherTexel<0, false>(b, e, g, sum.data(), cache);
                         float* o = out.at(oi, oj);
                         const double inv = omega > 0 ? 1 / omega : 0.0;
                         for (int k = 0; k < nc_; ++k) o[k] = static_cast<float>(sum[k] * inv);
@@ -2200,8 +2213,11 @@ class AreaGather {
 
     // Texel taps [t, end) seen through symmetry g, into sum: each mapped texel's value
     // times a, plus its gradient times the moments turned by g's linear part. NC: the
-    // channel count when it is known at compile time (the sums stay in registers), else 0.
-    template <int NC>
+    // channel count when it is known at compile time (the sums stay in registers), else 0;
+    // Single: a one-chart source (one texel map, held in registers). Everything the loop
+    // reads is hoisted into locals: the span cache's refills are calls, after which the
+    // compiler would reload members.
+    template <int NC, bool Single>
     void gatherTexel(const Tap* t, const Tap* end, const GridSymmetry& g, double* sum,
                      Cache& cache) const {
         const int nc = NC > 0 ? NC : nc_;
@@ -2209,19 +2225,34 @@ class AreaGather {
         double* acc = sum;
         if constexpr (NC > 0) acc = local;
         for (int k = 0; k < nc; ++k) acc[k] = 0.0;
+        const float* pixels = src_.pixels.data();
+        const size_t row = static_cast<size_t>(src_.width) * nc;
+        const long long spans = spans_;
+        long long* keys = cache.key.data();
+        float* values = cache.values.data();
+        const size_t stride = NC > 0 ? 3 * size_t(kSpan) * NC : cache.stride;
+        const TexelMap m0 = g.src[0];
         for (; t != end; ++t) {
-            const TexelMap& m = g.src[t->ch];
+            const TexelMap& m = Single ? m0 : g.src[t->ch];
             int i, j;
             m.apply(t->i, t->j, &i, &j);
-            const float* v = src_.at(i, j);
             if (!t->linear) {
+                const float* v = pixels + j * row + static_cast<size_t>(i) * nc;
                 for (int k = 0; k < nc; ++k) acc[k] += t->a * v[k];
                 continue;
             }
             const double bx = m.a[0][0] * t->bx + m.a[0][1] * t->by;
             const double by = m.a[1][0] * t->bx + m.a[1][1] * t->by;
-            const Gradient gr = gradient(i, j, cache);
-            for (int k = 0; k < nc; ++k) acc[k] += t->a * v[k] + bx * gr.x[k] + by * gr.y[k];
+            // gradient(), inlined: the texel's value, x slope and y slope.
+            const unsigned s = static_cast<unsigned>(i) / kSpan;
+            const long long key = static_cast<long long>(j) * spans + s;
+            const size_t slot = static_cast<size_t>(key) % Cache::kSpanSlots;
+            float* span = values + slot * stride;
+            if (__builtin_expect(keys[slot] != key, 0))
+                keys[slot] = key, spanGradient(static_cast<int>(s) * kSpan, j, span);
+            const float* v = span + (static_cast<unsigned>(i) % kSpan) * stride / kSpan;
+            for (int k = 0; k < nc; ++k)
+                acc[k] += t->a * v[k] + bx * v[nc + k] + by * v[2 * nc + k];
         }
         if constexpr (NC > 0)
             for (int k = 0; k < nc; ++k) sum[k] = local[k];
@@ -2273,39 +2304,26 @@ class AreaGather {
         md[4] = (rho(h, h) - rho(h, -h) - rho(-h, h) + rho(-h, -h)) / (4 * h * h);
     }
 
-    // Source texel (i, j)'s limited gradient: x[k] and y[k] the slopes of channel k per
-    // source pixel. Computed and cached a span of kSpan texels of its row at a time (the
-    // taps of neighbouring footprints read neighbouring texels).
-    struct Gradient {
-        const float *x, *y;
-    };
-    Gradient gradient(int i, int j, Cache& cache) const {
-        const int s = i / kSpan;
-        const long long key = static_cast<long long>(j) * spans_ + s;
-        const size_t slot = static_cast<size_t>(key) % Cache::kSpanSlots;
-        float* g = cache.values.data() + slot * cache.stride;
-        if (cache.key[slot] != key) cache.key[slot] = key, spanGradient(s * kSpan, j, g);
-        const int o = (i - s * kSpan) * nc_;
-        return {g + o, g + kSpan * nc_ + o};
-    }
-
-    // The gradients of texels i0 .. i0 + kSpan - 1 of row j into g (x slopes, then y).
+    // The span cache (gatherTexel reads it): a source texel's record is its nc values, then
+    // its nc limited slopes per source pixel along x, then along y. Computed and cached a
+    // span of kSpan texels of a row at a time (the taps of neighbouring footprints read
+    // neighbouring texels).
+    // Texels i0 .. i0 + kSpan - 1 of row j into g, each as a record of the span cache.
     // Gradients are central differences limited (Barth & Jespersen) so that the linear
     // reconstruction stays within the range of the texel and its four neighbours; the
     // largest excursion over the texel is at a corner, |sx|/2 + |sy|/2.
     void spanGradient(int i0, int j, float* g) const {
         const int w = from_.width(), n = std::min(kSpan, w - i0);
         const float* v = src_.at(i0, j);
-        float *gx = g, *gy = g + kSpan * nc_;
         if (n == kSpan && spanInterior(i0, j)) {  // all four neighbours, in one chart
             const long long row = static_cast<long long>(w) * nc_;
             switch (nc_) {
                 case 1:
-                    return interiorSpanGradient<1, kSpan>(v, row, gx, gy);
+                    return interiorSpanGradient<1, kSpan>(v, row, g);
                 case 3:
-                    return interiorSpanGradient<3, kSpan>(v, row, gx, gy);
+                    return interiorSpanGradient<3, kSpan>(v, row, g);
                 case 4:
-                    return interiorSpanGradient<4, kSpan>(v, row, gx, gy);
+                    return interiorSpanGradient<4, kSpan>(v, row, g);
                 default:
                     break;  // (the general loop below)
             }
@@ -2326,7 +2344,8 @@ class AreaGather {
                 }
                 const float phi =
                     limiterFactor(c, lo, hi, 0.5f * (std::abs(sd[0]) + std::abs(sd[1])));
-                gx[t * nc_ + k] = phi * sd[0], gy[t * nc_ + k] = phi * sd[1];
+                float* o = g + 3 * t * nc_;
+                o[k] = c, o[nc_ + k] = phi * sd[0], o[2 * nc_ + k] = phi * sd[1];
             }
         }
     }
