@@ -2,12 +2,13 @@
 //   area     (default) box over the output texel's solid angle, exact. When minifying by
 //            about 9x in pixels or more: every source texel, piecewise constant, split
 //            among the output texels by its exact overlap with each (resample.cpp, "exact
-//            area filter"). Below that, from every source but an edge-sampled one
-//            (OpenEXR's cube and lat-long) or a light probe or mirror ball under 256 px,
-//            into any layout but an edge-sampled one: each output texel's footprint
-//            clipped against the source's texels (resample.cpp, "gathering"), about 2x the
-//            time of fast at 1:1 between lat-long and cube. Elsewhere the same as fast
-//            (there the gather's pieces measure solid angle to 1e-4 only). In camera
+//            area filter"). Below that, from every source but a light probe or mirror
+//            ball under 256 px, into any layout but OpenEXR's edge-sampled cube and
+//            lat-long: each output texel's footprint clipped against the source's texels
+//            (resample.cpp, "gathering"), about 2x the time of fast at 1:1 between lat-long
+//            and cube. Elsewhere the same as fast (from small discs the gather's pieces
+//            measure solid angle to 1e-4 only; into edge-sampled layouts the border texels
+//            would be point-sampled). In camera
 //            lookups (lookup.h) the same as fast;
 //   exact    the exact area integral at every ratio and between every pair: as area, and
 //            gathering where area falls back to fast; flux conserved to rounding except at

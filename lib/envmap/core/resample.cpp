@@ -737,8 +737,10 @@ class TexelGrid {
             return true;
         }
         if (!hasRects_) return false;
-        // Each chart holding a vertex: the polygon in its continued coordinates, clipped to
-        // its rectangle (all of them checked before any is emitted).
+        // Each chart holding a vertex, and each other chart in whose continued coordinates
+        // every vertex lies (a polygon around a cube's corner can hold part of a face
+        // without a vertex in it): the polygon in its continued coordinates, clipped to its
+        // rectangle (all of them checked before any is emitted).
         int seen[8], ns = 0;
         for (int k = 0; k < n && ns < 8; ++k) {
             const int f = L_.chart(c[k].p);
@@ -757,6 +759,28 @@ class TexelGrid {
             double* r = rect[s];
             if (!small(e[s], maxExtent) || !L_.chartRect(seen[s], &r[0], &r[1], &r[2], &r[3]))
                 return false;
+        }
+        const int withVertices = ns;
+        for (int f = 0; f < 8 && ns < 8; ++f) {
+            double* r = rect[ns];
+            if (!L_.chartRect(f, &r[0], &r[1], &r[2], &r[3])) break;
+            if (std::find(seen, seen + withVertices, f) != seen + withVertices) continue;
+            Polygon& q = e[ns];
+            bool all = true;
+            for (int k = 0; k < n && all; ++k) {
+                Vec2 p;
+                all = L_.extendedPosition(c[k].d, f, &p);
+                q.v[k] = {p.x, p.y};
+            }
+            if (!all) continue;
+            q.n = n;
+            double x0 = q.v[0].x, x1 = x0, y0 = q.v[0].y, y1 = y0;
+            for (int k = 1; k < n; ++k)
+                x0 = std::min(x0, q.v[k].x), x1 = std::max(x1, q.v[k].x),
+                y0 = std::min(y0, q.v[k].y), y1 = std::max(y1, q.v[k].y);
+            if (x1 <= r[0] || x0 >= r[2] || y1 <= r[1] || y0 >= r[3]) continue;
+            if (!small(q, maxExtent)) return false;
+            seen[ns++] = f;
         }
         if (ns == 0) return false;
         if (orientation) *orientation = signedArea(e[0]) < 0 ? -1.0 : 1.0;
@@ -2162,9 +2186,13 @@ class AreaGather {
     // use the texel's mean density, so that they sum to zero over the texel.
     void piece(int i, int j, int ch, const Moments& m, Cache& cache) const {
         if (maybePartial_ && from_.texelPartial(i, j)) {
+            // (Partial texels have no gradient. Their pieces' solid angles: exact on a flat
+            // grid, else the area element at the centroid.)
             Vec3 d;
-            add(cache, i, j, ch, false,
-                m.a * from_.tap({i + 0.5 + m.x / m.a, j + 0.5 + m.y / m.a}, ch, &d), 0.0, 0.0);
+            const double w =
+                grid_.flat() ? m.w
+                             : m.a * from_.tap({i + 0.5 + m.x / m.a, j + 0.5 + m.y / m.a}, ch, &d);
+            add(cache, i, j, ch, false, w, 0.0, 0.0);
             return;
         }
         const double* md = rowRho_.empty() ? density(i, j, cache) : &rowDensity_[5 * size_t(j)];
@@ -2400,13 +2428,16 @@ class AreaGather {
 // cube or an octahedral square, TexelGrid::flat; the equal-area square's constant density)
 // or whose quadratic density model holds to that (the paraboloid; light probes and mirror
 // balls whose texels subtend 1.4 degrees or less: 256 px and more). Footprints across
-// folds are subdivided (TexelGrid::crossesFold), and texels at rims or with point-sampled
-// sub-texels divided by their taps' weights (byWeights). Not from or into edge-sampled
-// layouts (OpenEXR's cube: border texels straddle face edges, and footprints that cross
-// them are point-sampled, 2.3x the error of the texels inside): constants to 1e-4 there.
+// folds are subdivided (TexelGrid::crossesFold), footprints around a cube's corner clipped
+// in every face they reach (TexelGrid::clip), and texels at rims or with point-sampled
+// sub-texels divided by their taps' weights (byWeights). From OpenEXR's edge-sampled
+// layouts too: their border texels are partial, and a partial piece of a small (flat) cube
+// takes its exact solid angle. Not into them: an output border texel's footprint crosses
+// the edge of the valid region at its middle, and the half outside is subdivided to point
+// samples (the error of those texels 2.3x that of the texels inside).
 bool gatherIsExact(const Layout& from, const Layout& to) {
     const LayoutKind k = from.spec().kind;
-    if (from.spec().edgeSampled() || to.spec().edgeSampled()) return false;
+    if (to.spec().edgeSampled()) return false;
     if (k == LayoutKind::Angular || k == LayoutKind::MirrorBall) return from.spec().size() >= 256;
     return true;
 }

@@ -7,7 +7,7 @@
 // rounding.
 //
 // Elsewhere (2x, 1:1, magnification), the exact filter for every pair and the area filter
-// for most (not from or into edge-sampled layouts; gatherIsExact in resample.cpp): each output
+// for most (not into edge-sampled layouts nor from small discs; gatherIsExact): each output
 // texel's footprint, its edges mapped into the source, clipped against the source's texels
 // (gathering), integrating a limited piecewise-linear reconstruction of the source; the flux is
 // conserved to rounding except at singular points (folds, disc rims, poles), where sub-texels are

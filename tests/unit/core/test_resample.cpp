@@ -147,16 +147,18 @@ TEST(Resample, EveryPairOfLayoutsMatchesExactTexelAverages) {
 }
 
 TEST(Resample, AreaFilterKeepsConstantsAndFluxAtHalfEqualAndDoubleResolution) {
-    // The area filter gathers below about 9x from every source but edge-sampled ones and
-    // discs under 256 px: a constant must come back constant (relative RMSE 1e-6, the
-    // check above) with the output at 1/2x, 1x and 2x the comparable size, and the flux of
-    // a rough map kept (measured worst: constant 1.12e-6, a light probe magnified 2x into
-    // a light probe; flux 3.3e-7 from the paraboloid, whose rim texels are partial, else
-    // 1.4e-8).
+    // The area filter gathers below about 9x from every source but discs under 256 px (and
+    // into every layout but OpenEXR's edge-sampled ones): a constant must come back constant
+    // (relative RMSE 1e-6, the check above) with the output at 1/2x, 1x and 2x the
+    // comparable size, and the flux of a rough map kept (measured worst: constant 1.12e-6, a
+    // light probe magnified 2x into a light probe; flux 3.3e-7 from the paraboloid, whose
+    // rim texels are partial, else 1.4e-8).
     const std::vector<LayoutSpec> sources = {
         LayoutSpec::withSize(LayoutKind::LatLong, 128),
+        LayoutSpec::withSize(LayoutKind::LatLong, 128, Convention::OpenEXR),
         LayoutSpec::withSize(LayoutKind::Cube, 32, Convention::GL, CubeArrangement::HCross),
         LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::GL, CubeArrangement::VCross),
+        LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::OpenEXR, CubeArrangement::OpenEXR),
         LayoutSpec::withSize(LayoutKind::Octahedral, 160),
         LayoutSpec::withSize(LayoutKind::Angular, 256),
         LayoutSpec::withSize(LayoutKind::MirrorBall, 256),
@@ -873,6 +875,35 @@ TEST(ExactGather, BeatsTheMipMapFilterOnEveryFaceOfAProbeCross) {
         const double eArea = std::sqrt(num[0] / den), eExact = std::sqrt(num[1] / den);
         std::printf("[probe] face %d: fast (mip-map) %.4f, exact %.4f\n", f, eArea, eExact);
         EXPECT_LT(eExact, eArea) << "face " << f;
+    }
+}
+
+// A footprint around a cube's corner can hold part of a face in which none of its vertices
+// lies. Magnifying a 64-px cube 2x into OpenEXR's lat-long puts the eight corners inside
+// output texels (the GL lat-long has them on texel edges): those texels lost 4e-3 of their
+// area (constants 3.4e-5 relative RMSE, flux 3e-7) until TexelGrid::clip took every face
+// the polygon reaches. Measured now: 0 and 1e-15 (the exact filter divides by solid angle,
+// so any lost area shows).
+TEST(ExactGather, FootprintsAroundACubeCornerKeepTheirArea) {
+    for (int faces : {32, 64}) {
+        auto from = makeLayout(
+            LayoutSpec::withSize(LayoutKind::Cube, faces, Convention::GL, CubeArrangement::HCross));
+        auto to =
+            makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 4 * faces, Convention::OpenEXR));
+        Image src = Image::uninitialized(from->width(), from->height(), 1, {"Y"});
+        for (float& v : src.pixels) v = 1.0f;
+        ResampleOptions o;
+        o.filter = Filter::Exact;
+        const ResampleResult r = resample(src, *from, *to, o);
+        EXPECT_LT(constantRelRmse(r.image, 0, *to), 1e-8) << faces;
+        EXPECT_LT(r.relativeFluxDifference, 1e-9) << faces;
+        float lo = 1, hi = 1;
+        for (int j = 0; j < to->height(); ++j)
+            for (int i = 0; i < to->width(); ++i)
+                if (to->texelSolidAngle(i, j) > 0)
+                    lo = std::min(lo, r.image.at(i, j)[0]), hi = std::max(hi, r.image.at(i, j)[0]);
+        EXPECT_NEAR(lo, 1.0f, 1e-5) << faces;
+        EXPECT_NEAR(hi, 1.0f, 1e-5) << faces;
     }
 }
 
