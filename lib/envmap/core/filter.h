@@ -7,8 +7,8 @@
 //            lat-long: each output texel's footprint clipped against the source's texels
 //            (resample.cpp, "gathering"), about 2x the time of fast at 1:1 between lat-long
 //            and cube. Elsewhere the same as fast (from small discs the gather's pieces
-//            measure solid angle to 1e-4 only; into edge-sampled layouts the border texels
-//            would be point-sampled). In camera
+//            measure solid angle to 1e-4 only; into edge-sampled layouts the half and
+//            quarter border texels on a peak would stand out). In camera
 //            lookups (lookup.h) the same as fast;
 //   exact    the exact area integral at every ratio and between every pair: as area, and
 //            gathering where area falls back to fast; flux conserved to rounding except at

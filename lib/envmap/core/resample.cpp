@@ -2432,9 +2432,11 @@ class AreaGather {
 // in every face they reach (TexelGrid::clip), and texels at rims or with point-sampled
 // sub-texels divided by their taps' weights (byWeights). From OpenEXR's edge-sampled
 // layouts too: their border texels are partial, and a partial piece of a small (flat) cube
-// takes its exact solid angle. Not into them: an output border texel's footprint crosses
-// the edge of the valid region at its middle, and the half outside is subdivided to point
-// samples (the error of those texels 2.3x that of the texels inside).
+// takes its exact solid angle. Not into them: there the output's border texels are half
+// and quarter texels, and where one sits on a peak of the source (a lobe centred on a cube
+// corner, Resample.NoSeams...) it wants a value nearer the peak than the limited
+// reconstruction's flat top on the source texel holding it gives: 6.5x the error of the
+// texels inside (5.1e-4 against 7.8e-5; the mip-map path's error inside is 9.8e-4).
 bool gatherIsExact(const Layout& from, const Layout& to) {
     const LayoutKind k = from.spec().kind;
     if (to.spec().edgeSampled()) return false;
