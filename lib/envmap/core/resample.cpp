@@ -530,6 +530,14 @@ struct Polygon {
     };
     int n;
     Point v[kMax];
+    // Its bounding box {x0, y0, x1, y1} (n >= 1).
+    std::array<double, 4> bounds() const {
+        std::array<double, 4> b = {v[0].x, v[0].y, v[0].x, v[0].y};
+        for (int k = 1; k < n; ++k)
+            b[0] = std::min(b[0], v[k].x), b[1] = std::min(b[1], v[k].y),
+            b[2] = std::max(b[2], v[k].x), b[3] = std::max(b[3], v[k].y);
+        return b;
+    }
     void copy(const Polygon& o) {
         n = o.n;
         std::copy(o.v, o.v + o.n, v);
@@ -774,11 +782,8 @@ class TexelGrid {
             }
             if (!all) continue;
             q.n = n;
-            double x0 = q.v[0].x, x1 = x0, y0 = q.v[0].y, y1 = y0;
-            for (int k = 1; k < n; ++k)
-                x0 = std::min(x0, q.v[k].x), x1 = std::max(x1, q.v[k].x),
-                y0 = std::min(y0, q.v[k].y), y1 = std::max(y1, q.v[k].y);
-            if (x1 <= r[0] || x0 >= r[2] || y1 <= r[1] || y0 >= r[3]) continue;
+            const std::array<double, 4> b = q.bounds();
+            if (b[2] <= r[0] || b[0] >= r[2] || b[3] <= r[1] || b[1] >= r[3]) continue;
             if (!small(q, maxExtent)) return false;
             seen[ns++] = f;
         }
@@ -831,11 +836,8 @@ class TexelGrid {
     }
 
     static bool small(const Polygon& q, double maxExtent = kMaxQuadExtent) {
-        double x0 = q.v[0].x, x1 = x0, y0 = q.v[0].y, y1 = y0;
-        for (int k = 1; k < q.n; ++k)
-            x0 = std::min(x0, q.v[k].x), x1 = std::max(x1, q.v[k].x), y0 = std::min(y0, q.v[k].y),
-            y1 = std::max(y1, q.v[k].y);
-        return x1 - x0 <= maxExtent && y1 - y0 <= maxExtent;
+        const std::array<double, 4> b = q.bounds();
+        return b[2] - b[0] <= maxExtent && b[3] - b[1] <= maxExtent;
     }
 
     // The pieces of polygon q (chart ch) in each texel, within rect {x0, y0, x1, y1} when
@@ -851,14 +853,11 @@ class TexelGrid {
             q = &buf[0];
             if (q->n < 3) return;
         }
-        double xmin = q->v[0].x, xmax = xmin, ymin = q->v[0].y, ymax = ymin;
-        for (int k = 1; k < q->n; ++k)
-            xmin = std::min(xmin, q->v[k].x), xmax = std::max(xmax, q->v[k].x),
-            ymin = std::min(ymin, q->v[k].y), ymax = std::max(ymax, q->v[k].y);
-        const int ix0 = static_cast<int>(std::floor(xmin)),
-                  ix1 = static_cast<int>(std::floor(xmax));
-        const int iy0 = static_cast<int>(std::floor(ymin)),
-                  iy1 = static_cast<int>(std::floor(ymax));
+        const std::array<double, 4> b = q->bounds();
+        const int ix0 = static_cast<int>(std::floor(b[0])),
+                  ix1 = static_cast<int>(std::floor(b[2]));
+        const int iy0 = static_cast<int>(std::floor(b[1])),
+                  iy1 = static_cast<int>(std::floor(b[3]));
         // Moments are taken about (ix0, iy0), so that the coordinates stay small.
         const double ox = ix0, oy = iy0;
         auto moments = [&](const Polygon& p) {
