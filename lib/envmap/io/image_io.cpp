@@ -390,8 +390,27 @@ Temp writeTemp(const std::string& path, const Image& img, const WriteOptions& op
     };
     if (!out->open(tmp.path, spec)) fail("cannot write: " + out->geterror());
     const OIIO::stride_t xstride = img.channels * sizeof(float);
-    if (!out->write_image(OIIO::TypeDesc::FLOAT, img.at(x0, 0), xstride, xstride * img.width))
-        fail("write failed: " + out->geterror());
+    if (w == img.width) {
+        if (!out->write_image(OIIO::TypeDesc::FLOAT, img.at(x0, 0), xstride, xstride * img.width))
+            fail("write failed: " + out->geterror());
+    } else {
+        // OpenImageIO encodes a region that is not contiguous (a face of a cube strip) from a
+        // zero-filled copy of the whole region (ImageOutput::to_native_rectangle): its size in
+        // fresh pages, 6% of a 4096 lat-long -> six 1024 faces run. Bands of rows copied into
+        // one reused buffer avoid that; 256 rows hold several line buffers of every EXR
+        // compression (16 to 256 rows), so OpenEXR still compresses them in parallel.
+        const int rows = std::min(img.height, 256);
+        const size_t rowFloats = size_t(w) * img.channels;
+        std::vector<float> band(rowFloats * rows);
+        for (int y0 = 0; y0 < img.height; y0 += rows) {
+            const int y1 = std::min(img.height, y0 + rows);
+            for (int j = y0; j < y1; ++j)
+                std::copy(img.at(x0, j), img.at(x0, j) + rowFloats,
+                          band.data() + size_t(j - y0) * rowFloats);
+            if (!out->write_scanlines(y0, y1, 0, OIIO::TypeDesc::FLOAT, band.data()))
+                fail("write failed: " + out->geterror());
+        }
+    }
     if (!out->close()) fail("write failed: " + out->geterror());
     return tmp;
 }
