@@ -1743,18 +1743,16 @@ class AreaGather {
     struct Cache {
         static constexpr size_t kSlots = 1 << 16, kSpanSlots = kSlots / kSpan;
         explicit Cache(int nc)
-            : stride(3 * size_t(kSpan) * nc),
-              key(kSpanSlots, -1),
-              values(kSpanSlots * stride),
-              densityKey(kSlots, -1),
-              densities(kSlots * 6) {}
+            : stride(3 * size_t(kSpan) * nc), key(kSpanSlots, -1), values(kSpanSlots * stride) {}
         size_t stride;
         std::vector<long long> key;
         // Per span of kSpan texels, per texel: its values, x slopes and y slopes (together, so
         // that a tap reads one cache line).
         std::vector<float> values;
+        // Per texel: its density model (pieceSolidAngle); allocated at the first use (3.6 MB
+        // per thread that lat-long sources, with their rows' tables, never touch).
         std::vector<long long> densityKey;
-        std::vector<double> densities;  // per texel: its density model (pieceSolidAngle)
+        std::vector<double> densities;
         std::vector<Vertex> top, bottom;
         EdgeRow topEdges, bottomEdges;
         std::vector<Tap> taps;
@@ -1904,8 +1902,11 @@ class AreaGather {
             for (int x = 0; x < ow_; ++x) need[x] = mine[x] || (j + 1 < j1 && mineNext[x]);
             line(j + 1, need, bottom, bottomEdges);
             haveBottom = true, prevCharts = charts;
-            EdgeLine edges[4];      // top, right, bottom, left
-            bool leftDone = false;  // edges[1] holds texel i - 1's right edge
+            // Top, right, bottom, left; the right and left edges by pointer, so that a right
+            // edge becomes the next texel's left without copying (an EdgeLine is 1 KB).
+            EdgeLine edges[4];
+            EdgeLine *right = &edges[1], *left = &edges[3];
+            bool leftDone = false;  // *right holds texel i - 1's right edge
             for (int i = 0; i < ow_; ++i) {
                 if (!(om[i] > 0)) {
                     float* o = out.at(i, j);
@@ -1917,18 +1918,18 @@ class AreaGather {
                 }
                 const int ch = charts[i];
                 if (leftDone && charts[i - 1] == ch)
-                    std::swap(edges[3], edges[1]);
+                    std::swap(left, right);
                 else  // (top[i] and bottom[i] carry this texel's chart)
                     edgeLine({double(i), double(j)}, {double(i), j + 1.0}, ch, top[i], bottom[i],
-                             &edges[3]);
+                             left);
                 const Vec2 a{i + 1.0, double(j)}, b{i + 1.0, j + 1.0};
                 if (i + 1 < ow_ && charts[i + 1] == ch)
-                    edgeLine(a, b, ch, top[i + 1], bottom[i + 1], &edges[1]);
+                    edgeLine(a, b, ch, top[i + 1], bottom[i + 1], right);
                 else
-                    edgeLine(a, b, ch, checkedVertex(a, ch), checkedVertex(b, ch), &edges[1]);
+                    edgeLine(a, b, ch, checkedVertex(a, ch), checkedVertex(b, ch), right);
                 leftDone = true;
                 topEdges.get(i, &edges[0]), bottomEdges.get(i, &edges[2]);
-                const EdgeLine* e[4] = {&edges[0], &edges[1], &edges[2], &edges[3]};
+                const EdgeLine* e[4] = {&edges[0], right, &edges[2], left};
                 cache.first = cache.taps.size(), cache.sampled = false;
                 square({double(i), double(j)}, 1.0, ch, e, 0, cache);
                 const bool partial = partialOut(i, j);
@@ -2245,8 +2246,8 @@ class AreaGather {
     // reads is hoisted into locals: the span cache's refills are calls, after which the
     // compiler would reload members.
     template <int NC, bool Single>
-    void gatherTexel(const Tap* t, const Tap* end, const GridSymmetry& g, double* sum,
-                     Cache& cache) const {
+    __attribute__((noinline)) void gatherTexel(const Tap* t, const Tap* end, const GridSymmetry& g,
+                                               double* sum, Cache& cache) const {
         const int nc = NC > 0 ? NC : nc_;
         double local[NC > 0 ? NC : 1] = {};
         double* acc = sum;
@@ -2309,6 +2310,8 @@ class AreaGather {
     const double* density(int i, int j, Cache& cache) const {
         const long long idx = static_cast<long long>(j) * from_.width() + i;
         const size_t slot = static_cast<size_t>(idx) % Cache::kSlots;
+        if (cache.densities.empty())
+            cache.densityKey.assign(Cache::kSlots, -1), cache.densities.resize(Cache::kSlots * 6);
         double* md = cache.densities.data() + slot * 6;
         if (cache.densityKey[slot] == idx) return md;
         cache.densityKey[slot] = idx;
