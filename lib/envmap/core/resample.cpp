@@ -1943,8 +1943,9 @@ class AreaGather {
             }
             // Each symmetry's images of the texels computed so far, one symmetry at a time
             // (the source texels one of them reads lie together, so their gradients are
-            // computed about once), at the block's end or when the taps fill 2.5 MB.
-            if (j + 1 == j1 || cache.taps.size() > (1u << 16)) {
+            // computed about once), at the block's end or when the taps fill 650 KB (a
+            // larger batch is no faster, and each thread's vector, doubling, held 8 MB).
+            if (j + 1 == j1 || cache.taps.size() > (1u << 14)) {
                 for (const GridSymmetry& g : syms_)
                     for (const Texel& t : cache.texels) {
                         int oi, oj;

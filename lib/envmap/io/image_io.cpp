@@ -519,6 +519,11 @@ Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info)
         const std::string name = p.name().string();
         if (carried(name)) img.metadata[name] = p.get_string();
     }
+    // Float files are read as they are stored (TypeDesc::UNKNOWN): asked for FLOAT,
+    // OpenImageIO decodes into a 64 MB buffer of its own and copies from there.
+    const OIIO::TypeDesc as = spec.format == OIIO::TypeDesc::FLOAT && spec.channelformats.empty()
+                                  ? OIIO::TypeDesc::UNKNOWN
+                                  : OIIO::TypeDesc::FLOAT;
     auto corrupt = [&](const OIIO::ImageInput& r) {
         return Error(ErrorKind::Input, path + ": corrupt or truncated: " + oneLine(r.geterror()));
     };
@@ -529,17 +534,17 @@ Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info)
     if (bands > 1) {
         // OpenEXR decompresses one file's chunks on its thread pool, but the calling thread
         // reads and hands them out alone: bands of rows, each read through its own handle
-        // on the file, keep both cores busy (0.73 -> 0.63 s for a 4096x2048 float zip file).
+        // on the file, keep both cores busy (0.56 -> 0.51 s for a 4096x2048 float zip file).
         const size_t rowFloats = size_t(spec.width) * spec.nchannels;
         parallelFor(bands, bands, [&](int b) {
             const int y0 = spec.height * b / bands, y1 = spec.height * (b + 1) / bands;
             std::unique_ptr<OIIO::ImageInput> own = b == 0 ? nullptr : openInput(path);
             OIIO::ImageInput& r = b == 0 ? *in : *own;
-            if (!r.read_scanlines(0, 0, spec.y + y0, spec.y + y1, spec.z, 0, spec.nchannels,
-                                  OIIO::TypeDesc::FLOAT, img.pixels.data() + y0 * rowFloats))
+            if (!r.read_scanlines(0, 0, spec.y + y0, spec.y + y1, spec.z, 0, spec.nchannels, as,
+                                  img.pixels.data() + y0 * rowFloats))
                 throw corrupt(r);
         });
-    } else if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data())) {
+    } else if (!in->read_image(0, 0, 0, spec.nchannels, as, img.pixels.data())) {
         throw corrupt(*in);
     }
     if (info) *info = infoFromSpec(*in, spec);
