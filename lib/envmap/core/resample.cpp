@@ -2447,6 +2447,22 @@ bool gatherIsExact(const Layout& from, const Layout& to) {
     return true;
 }
 
+// The largest |value| of each of the nc channels of a row of n texels, into m (zeroed).
+// For RGB, four texels (12 values) at a time in 12 running maxima, which the compiler keeps
+// in vector registers; channel c is every third of them. (A texel loop is scalar: the
+// scatter's pre-pass took a quarter of its time at 64x.)
+void rowMaxAbs(const float* row, int n, int nc, float* m) {
+    int i = 0;
+    if (nc == 3) {
+        float m12[12] = {};
+        for (; i + 4 <= n; i += 4, row += 12)
+            for (int k = 0; k < 12; ++k) m12[k] = std::max(m12[k], std::abs(row[k]));
+        for (int k = 0; k < 12; ++k) m[k % 3] = std::max(m[k % 3], m12[k]);
+    }
+    for (; i < n; ++i, row += nc)
+        for (int c = 0; c < nc; ++c) m[c] = std::max(m[c], std::abs(row[c]));
+}
+
 // The exact area filters when they apply: every source value finite (else false, and the
 // mip-map path takes over). Scattering (ExactArea) where its per-thread fixed-point sums
 // and density model take no more memory than the pyramid the mip-map path would build (a
@@ -2482,9 +2498,7 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
         const float* row = src.at(0, j);
         size_t bad = 0;
         rowFlux(row, om.data(), src.width, nc, rowSums.data() + static_cast<size_t>(j) * nc, &bad);
-        float* m = rowMax.data() + static_cast<size_t>(j) * nc;
-        for (int i = 0; i < src.width; ++i, row += nc)
-            for (int c = 0; c < nc; ++c) m[c] = std::max(m[c], std::abs(row[c]));
+        rowMaxAbs(row, src.width, nc, rowMax.data() + static_cast<size_t>(j) * nc);
         if (bad) finite = false;
     });
     if (!finite) return false;
