@@ -527,10 +527,10 @@ Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info)
     auto corrupt = [&](const OIIO::ImageInput& r) {
         return Error(ErrorKind::Input, path + ": corrupt or truncated: " + oneLine(r.geterror()));
     };
-    const int bands = std::string(in->format_name()) == "openexr" && spec.tile_width == 0 &&
-                              !spec.deep && spec.height >= 256
-                          ? resolveThreads(0)
-                          : 1;
+    const int bands =
+        std::string(in->format_name()) == "openexr" && spec.tile_width == 0 && !spec.deep
+            ? std::max(1, std::min({resolveThreads(0), 4, spec.height / 128}))
+            : 1;
     if (bands > 1) {
         // OpenEXR decompresses one file's chunks on its thread pool, but the calling thread
         // reads and hands them out alone: bands of rows, each read through its own handle
@@ -540,6 +540,11 @@ Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info)
             const int y0 = spec.height * b / bands, y1 = spec.height * (b + 1) / bands;
             std::unique_ptr<OIIO::ImageInput> own = b == 0 ? nullptr : openInput(path);
             OIIO::ImageInput& r = b == 0 ? *in : *own;
+            const OIIO::ImageSpec& rs = r.spec();
+            if (rs.width != spec.width || rs.height != spec.height || rs.x != spec.x ||
+                rs.y != spec.y || rs.nchannels != spec.nchannels || rs.format != spec.format ||
+                rs.channelformats != spec.channelformats || rs.tile_width != 0)
+                throw Error(ErrorKind::Input, path + ": the file changed while it was read");
             if (!r.read_scanlines(0, 0, spec.y + y0, spec.y + y1, spec.z, 0, spec.nchannels, as,
                                   img.pixels.data() + y0 * rowFloats))
                 throw corrupt(r);
