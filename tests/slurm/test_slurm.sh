@@ -246,7 +246,10 @@ step "resubmitted --array=2: did the $done_again missing jobs, skipped the rest"
 # --- 3. SIGKILL a task mid-write: the temporary stays, the rerun removes it and says so ----
 out=out_kill reports=reports_kill
 mkdir -p "$out" "$reports"
-manifest m_kill.json "big/*.exr" "$out/{stem}.exr" 384
+# 1024-px faces: their write (about 0.5 s) is wider than the time from seeing the
+# temporary to the SIGKILL arriving (squeue, scontrol listpids, scancel: 0.1-0.3 s, more on
+# a loaded machine); at 384 px the write sometimes finished first.
+manifest m_kill.json "big/*.exr" "$out/{stem}.exr" 1024
 job=$(submit --array=0-3 --export=ALL,ENVMAP="$envmap",MANIFEST=m_kill.json,REPORTS="$reports" shard.sh)
 tmp=$(caught_writing "${job}_1" "$out") || fail "task 1 was never caught writing"
 scancel --signal=KILL "$(squeue -h -j "${job}_1" -o %A).0"
