@@ -1928,11 +1928,29 @@ class AreaGather {
                 else
                     edgeLine(a, b, ch, checkedVertex(a, ch), checkedVertex(b, ch), right);
                 leftDone = true;
-                topEdges.get(i, &edges[0]), bottomEdges.get(i, &edges[2]);
-                const EdgeLine* e[4] = {&edges[0], right, &edges[2], left};
                 cache.first = cache.taps.size(), cache.sampled = false;
-                square({double(i), double(j)}, 1.0, ch, e, 0, cache);
                 const bool partial = partialOut(i, j);
+                double r[4];
+                if (partial && clippedTexel(i, j, ch, r)) {
+                    // An edge-sampled border texel: its half or quarter inside the chart's
+                    // rectangle, edges of its own (its neighbours' edges are the whole
+                    // texels' lines, which it shares only in part).
+                    EdgeLine clipped[4];
+                    const Vertex v00 = checkedVertex({r[0], r[1]}, ch),
+                                 v10 = checkedVertex({r[2], r[1]}, ch),
+                                 v01 = checkedVertex({r[0], r[3]}, ch),
+                                 v11 = checkedVertex({r[2], r[3]}, ch);
+                    edgeLine({r[0], r[1]}, {r[2], r[1]}, ch, v00, v10, &clipped[0]);
+                    edgeLine({r[2], r[1]}, {r[2], r[3]}, ch, v10, v11, &clipped[1]);
+                    edgeLine({r[0], r[3]}, {r[2], r[3]}, ch, v01, v11, &clipped[2]);
+                    edgeLine({r[0], r[1]}, {r[0], r[3]}, ch, v00, v01, &clipped[3]);
+                    const EdgeLine* e[4] = {&clipped[0], &clipped[1], &clipped[2], &clipped[3]};
+                    square({double(i), double(j)}, 1.0, ch, e, 0, cache);
+                } else {
+                    topEdges.get(i, &edges[0]), bottomEdges.get(i, &edges[2]);
+                    const EdgeLine* e[4] = {&edges[0], right, &edges[2], left};
+                    square({double(i), double(j)}, 1.0, ch, e, 0, cache);
+                }
                 double omega = om[i];
                 if (byWeights_ && (partial || cache.sampled)) {
                     omega = 0;
@@ -2141,8 +2159,11 @@ class AreaGather {
             // accurate enough, and the same from both sides.)
             double w;
             if (maybePartial_ && from_.texelPartial(i, j)) {
+                // (m on the valid region's edge, a disc's rim, may round to just outside it:
+                // 2e-4 of a texel at the paraboloid's rim was lost, constants 2.5e-6 off.)
                 Vec3 d;
-                w = area * from_.tap(m, ch, &d);
+                const double rho = from_.tap(m, ch, &d);
+                w = area * (rho > 0 ? rho : from_.tap(from_.nearestValid(m), ch, &d));
             } else {
                 w = area * (rowRho_.empty() ? from_.areaElement(m)
                                             : rowRho_[j] + rowSlope_[j] * (m.y - j - 0.5));
@@ -2188,12 +2209,9 @@ class AreaGather {
     void piece(int i, int j, int ch, const Moments& m, Cache& cache) const {
         if (maybePartial_ && from_.texelPartial(i, j)) {
             // (Partial texels have no gradient. Their pieces' solid angles: exact on a flat
-            // grid, else the area element at the centroid.)
-            Vec3 d;
-            const double w =
-                grid_.flat() ? m.w
-                             : m.a * from_.tap({i + 0.5 + m.x / m.a, j + 0.5 + m.y / m.a}, ch, &d);
-            add(cache, i, j, ch, false, w, 0.0, 0.0);
+            // grid, else partialPieceSolidAngle.)
+            add(cache, i, j, ch, false, grid_.flat() ? m.w : partialPieceSolidAngle(i, j, ch, m),
+                0.0, 0.0);
             return;
         }
         const double* md = rowRho_.empty() ? density(i, j, cache) : &rowDensity_[5 * size_t(j)];
@@ -2205,6 +2223,36 @@ class AreaGather {
                          : rowRho_.empty() ? pieceSolidAngle(md, m)
                                            : rowSolidAngle(md, m);
         add(cache, i, j, ch, true, w, md[0] * m.x, md[0] * m.y);
+    }
+
+    // The solid angle of a piece of a partial texel (a disc's rim, an edge-sampled border),
+    // whose density model pieceSolidAngle cannot take (its mean is over the valid part of
+    // the texel only, and a disc's density may not continue smoothly past the rim): the
+    // area element's quadratic Taylor model about the piece's centroid, its Hessian from
+    // second differences 1/16 px either side, integrated with the piece's central second
+    // moments: a rho(c) + tr(H C) / 2, exact to third order in the piece's size. (The
+    // centroid rule alone, the second-order term dropped, left the paraboloid's rim
+    // pieces 1e-4 of their solid angle off: constants to 2.7e-6.) The centroid rule where
+    // a difference point leaves the valid region (slivers) or where the density diverges
+    // at the rim (the mirror ball).
+    double partialPieceSolidAngle(int i, int j, int ch, const Moments& m) const {
+        const Vec2 c{i + 0.5 + m.x / m.a, j + 0.5 + m.y / m.a};
+        Vec3 d;
+        const double r0 = from_.tap(c, ch, &d);
+        if (!(r0 > 0) || from_.singularRim()) return m.a * r0;
+        constexpr double h = 1.0 / 16;
+        double r[8];
+        const int off[8][2] = {{-1, 0},  {1, 0},  {0, -1}, {0, 1},
+                               {-1, -1}, {1, -1}, {-1, 1}, {1, 1}};
+        for (int k = 0; k < 8; ++k) {
+            r[k] = from_.tap({c.x + h * off[k][0], c.y + h * off[k][1]}, ch, &d);
+            if (!(r[k] > 0)) return m.a * r0;
+        }
+        const double hxx = (r[0] - 2 * r0 + r[1]) / (h * h), hyy = (r[2] - 2 * r0 + r[3]) / (h * h);
+        const double hxy = (r[7] - r[5] - r[6] + r[4]) / (4 * h * h);
+        const double cxx = m.xx - m.x * m.x / m.a, cyy = m.yy - m.y * m.y / m.a,
+                     cxy = m.xy - m.x * m.y / m.a;
+        return m.a * r0 + 0.5 * (hxx * cxx + 2 * hxy * cxy + hyy * cyy);
     }
 
     // A lat-long piece's solid angle from its row's series rd = {mean, d1 .. d4} (the
@@ -2303,6 +2351,19 @@ class AreaGather {
         return true;
     }
     bool partialOut(int i, int j) const { return outMaybePartial_ && to_.texelPartial(i, j); }
+
+    // For an edge-sampled output, texel (i, j) of chart c clipped to the chart's valid
+    // rectangle, r = {x0, y0, x1, y1}: a cube face's (chartRect), or the lat-long's, whose
+    // texel centres lie on the poles and the seam, [1/2, w - 1/2] x [1/2, h - 1/2]. False
+    // for other outputs: a disc's rim is curved, and its texels are subdivided.
+    bool clippedTexel(int i, int j, int c, double* r) const {
+        if (!to_.spec().edgeSampled()) return false;
+        double x0 = 0.5, y0 = 0.5, x1 = to_.width() - 0.5, y1 = to_.height() - 0.5;
+        if (outMultiChart_ && !to_.chartRect(c, &x0, &y0, &x1, &y1)) return false;
+        r[0] = std::max<double>(i, x0), r[1] = std::max<double>(j, y0);
+        r[2] = std::min<double>(i + 1, x1), r[3] = std::min<double>(j + 1, y1);
+        return r[0] < r[2] && r[1] < r[3];
+    }
 
     // Source texel (i, j)'s density (solid angle per pixel^2), quadratic (pieceSolidAngle):
     // the mean, which is the texel's exact solid angle, and the slopes and curvatures of the
@@ -2435,14 +2496,14 @@ class AreaGather {
 // in every face they reach (TexelGrid::clip), and texels at rims or with point-sampled
 // sub-texels divided by their taps' weights (byWeights). From OpenEXR's edge-sampled
 // layouts too: their border texels are partial, and a partial piece of a small (flat) cube
-// takes its exact solid angle. Not into them: there the output's border texels are half
-// and quarter texels, and where one sits on a peak of the source (a lobe centred on a cube
-// corner, Resample.NoSeams...) it wants a value nearer the peak than the limited
-// reconstruction's flat top on the source texel holding it gives: 6.5x the error of the
-// texels inside (5.1e-4 against 7.8e-5; the mip-map path's error inside is 9.8e-4).
-bool gatherIsExact(const Layout& from, const Layout& to) {
+// takes its exact solid angle (a larger one partialPieceSolidAngle). And into them: their
+// border texels are half and quarter texels (partial), each the average over its own
+// face's part. (A quarter texel on a peak of the source, a lobe centred on a cube corner,
+// is smaller than the source texel holding the peak and gets that texel's flat top: 5.1e-4
+// off, 6.5x the error of the texels inside, but under the 6.5e-4 of an exact integral of
+// the piecewise-constant source and the mip-map path's 6.7e-4 there; Resample.NoSeams...)
+bool gatherIsExact(const Layout& from) {
     const LayoutKind k = from.spec().kind;
-    if (to.spec().edgeSampled()) return false;
     if (k == LayoutKind::Angular || k == LayoutKind::MirrorBall) return from.spec().size() >= 256;
     return true;
 }
@@ -2472,7 +2533,7 @@ void rowMaxAbs(const float* row, int n, int nc, float* m) {
 bool exactArea(const Image& src, const Layout& from, const Layout& to, int threads,
                const ResampleOptions& opt, ResampleResult* res) {
     const bool gather =
-        opt.filter == Filter::Exact || (opt.filter == Filter::Area && gatherIsExact(from, to));
+        opt.filter == Filter::Exact || (opt.filter == Filter::Area && gatherIsExact(from));
     const size_t inValues = src.pixels.size();
     const size_t outValues = static_cast<size_t>(to.width()) * to.height() * src.channels;
     const size_t budget = inValues * sizeof(float) / 3;

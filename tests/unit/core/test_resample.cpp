@@ -150,9 +150,9 @@ TEST(Resample, AreaFilterKeepsConstantsAndFluxAtHalfEqualAndDoubleResolution) {
     // The area filter gathers below about 9x from every source but discs under 256 px (and
     // into every layout but OpenEXR's edge-sampled ones): a constant must come back constant
     // (relative RMSE 1e-6, the check above) with the output at 1/2x, 1x and 2x the
-    // comparable size, and the flux of a rough map kept (measured worst: constant 1.12e-6, a
-    // light probe magnified 2x into a light probe; flux 3.3e-7 from the paraboloid, whose
-    // rim texels are partial, else 1.4e-8).
+    // comparable size, OpenEXR's edge-sampled cube and lat-long included, and the flux of a
+    // rough map kept (measured worst: constant 5.1e-7, the OpenEXR lat-long into a cube;
+    // flux 3.5e-7 from the paraboloid, whose rim texels are partial, else 1.4e-8).
     const std::vector<LayoutSpec> sources = {
         LayoutSpec::withSize(LayoutKind::LatLong, 128),
         LayoutSpec::withSize(LayoutKind::LatLong, 128, Convention::OpenEXR),
@@ -168,7 +168,9 @@ TEST(Resample, AreaFilterKeepsConstantsAndFluxAtHalfEqualAndDoubleResolution) {
         LayoutSpec::withSize(LayoutKind::LatLong, 128),
         LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::GL, CubeArrangement::HCross),
         LayoutSpec::withSize(LayoutKind::Octahedral, 160),
-        LayoutSpec::withSize(LayoutKind::Angular, 256)};
+        LayoutSpec::withSize(LayoutKind::Angular, 256),
+        LayoutSpec::withSize(LayoutKind::LatLong, 128, Convention::OpenEXR),
+        LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::OpenEXR, CubeArrangement::OpenEXR)};
     Environment rough;  // a rough channel and a constant one
     rough.channels = 2;
     rough.smooth = [](Vec3 d, float* o) {
@@ -320,7 +322,13 @@ TEST(Resample, MinificationDoesNotAlias) {
 }
 
 TEST(Resample, NoSeamsAtFaceEdgesPolesOrTheLatLongSeam) {
-    // Errors of texels next to a seam must be no larger than elsewhere.
+    // Errors of texels next to a seam must be no larger than elsewhere. OpenEXR's cube
+    // ends each face on half and quarter texels: one smaller than the source texel holding
+    // a peak of the source (the lobe on a cube corner) cannot get nearer the peak than that
+    // texel's value, so there a seam texel may also be as far off as an exact integral of
+    // the piecewise-constant source on the same texel is (bruteForceBox, 16 x 16 points;
+    // measured: the three quarter texels on the corner, 5.1e-4 and 4.1e-4 against 6.5e-4
+    // and 4.1e-4, every other seam texel under 1.5x the largest error inside).
     Environment env = vmfEnv();
     auto lat = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 256));
     Image latImg = rasterize(env, *lat, 4);
@@ -331,16 +339,34 @@ TEST(Resample, NoSeamsAtFaceEdgesPolesOrTheLatLongSeam) {
             arr == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL, arr));
         Image c = resample(latImg, *lat, *cube).image;
         Image ref = rasterize(env, *cube, 4);
-        double seam = 0, inner = 0;
+        const bool partialBorder = arr == CubeArrangement::OpenEXR;
+        const Image floor = partialBorder ? bruteForceBox(latImg, *lat, *cube, 16) : Image();
+        auto isSeam = [](int i, int j) {
+            const int fi = i % 64, fj = j % 64;
+            return fi == 0 || fj == 0 || fi == 63 || fj == 63;
+        };
+        double inner = 0;
+        for (int j = 0; j < cube->height(); ++j)
+            for (int i = 0; i < cube->width(); ++i)
+                if (cube->chart({i + 0.5, j + 0.5}) >= 0 && !isSeam(i, j))
+                    inner = std::max(inner, double(std::abs(c.at(i, j)[0] - ref.at(i, j)[0])));
+        double seam = 0;
+        int atTheFloor = 0;
         for (int j = 0; j < cube->height(); ++j)
             for (int i = 0; i < cube->width(); ++i) {
-                if (cube->chart({i + 0.5, j + 0.5}) < 0) continue;
-                const int fi = i % 64, fj = j % 64;
-                const bool edge = fi == 0 || fj == 0 || fi == 63 || fj == 63;
+                if (cube->chart({i + 0.5, j + 0.5}) < 0 || !isSeam(i, j)) continue;
                 const double e = std::abs(c.at(i, j)[0] - ref.at(i, j)[0]);
-                (edge ? seam : inner) = std::max(edge ? seam : inner, e);
+                seam = std::max(seam, e);
+                if (e <= 1.5 * inner + 1e-4) continue;
+                ++atTheFloor;
+                ASSERT_TRUE(partialBorder) << arrangementName(arr) << " texel " << i << "," << j
+                                           << ": " << e << " against " << inner << " inside";
+                const double eFloor = std::abs(floor.at(i, j)[0] - ref.at(i, j)[0]);
+                EXPECT_LE(e, 1.02 * eFloor + 1e-6) << "exr texel " << i << "," << j;
             }
-        EXPECT_LE(seam, 1.5 * inner + 1e-4) << arrangementName(arr);
+        std::printf("[seams] %-6s inner %.2e, seam %.2e, %d seam texels above 1.5x inner\n",
+                    arrangementName(arr), inner, seam, atTheFloor);
+        EXPECT_LE(atTheFloor, 3) << arrangementName(arr);  // the lobe's corner, at most
         // and back to lat-long: the seam column and the pole rows
         Image back = resample(c, *cube, *lat).image;
         double seamB = 0, innerB = 0;

@@ -52,8 +52,10 @@ class Paraboloid final : public Layout {
 
     Vec2 nearestValid(Vec2 p) const override {
         const int c = chart(p);
-        const double a = toA(p.x, c), b = toB(p.y), r = std::hypot(a, b);
-        if (r <= 1.0) return p;
+        const double a = toA(p.x, c), b = toB(p.y);
+        // (The test localInside makes: hypot(a, b) may round to 1 where a^2 + b^2 > 1.)
+        if (a * a + b * b <= 1.0) return p;
+        const double r = std::hypot(a, b);
         const double k = (1.0 - 1e-12) / r;
         return {c * n_ + 0.5 * (k * a + 1.0) * n_, 0.5 * (1.0 - k * b) * n_};
     }
