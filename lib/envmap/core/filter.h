@@ -2,19 +2,17 @@
 //   area     (default) box over the output texel's solid angle, exact. When minifying by
 //            about 9x in pixels or more: every source texel, piecewise constant, split
 //            among the output texels by its exact overlap with each (resample.cpp, "exact
-//            area filter"). Below that, from every source but a light probe or mirror
-//            ball under 256 px, into any layout but OpenEXR's edge-sampled cube and
-//            lat-long: each output texel's footprint clipped against the source's texels
-//            (resample.cpp, "gathering"), about 2x the time of fast at 1:1 between lat-long
-//            and cube. Elsewhere the same as fast (from small discs the gather's pieces
-//            measure solid angle to 1e-4 only; into edge-sampled layouts the half and
-//            quarter border texels on a peak would stand out). In camera
-//            lookups (lookup.h) the same as fast;
-//   exact    the exact area integral at every ratio and between every pair: as area, and
-//            gathering where area falls back to fast; flux conserved to rounding except at
-//            folds and rims. About 3.5x the time of fast from a light probe, about 10x where
-//            the grids share no symmetry. A source holding NaN or infinity takes the fast
-//            path (both exact filters). In camera lookups the same as fast;
+//            area filter"). Below that, between every pair of layouts: each output
+//            texel's footprint clipped against the source's texels (resample.cpp,
+//            "gathering"), about 2x the time of fast at 1:1 between lat-long and cube;
+//            texels at a disc's rim or with point-sampled sub-texels are divided by their
+//            pieces' solid angles, so that constants stay constant. In camera lookups
+//            (lookup.h) the same as fast;
+//   exact    the exact area integral at every ratio and between every pair: as area, but
+//            every texel divided by its own solid angle, so that the flux is conserved to
+//            rounding except at folds and rims. About 3.5x the time of fast from a light probe,
+//            about 10x where the grids share no symmetry. A source holding NaN or infinity takes
+//            the fast path (both exact filters). In camera lookups the same as fast;
 //   fast     box over the output texel's solid angle, approximately: stratified samples
 //            over the texel, each weighted by the output's solid-angle density, read from
 //            the pyramid level whose texels match the sample spacing (a mip-map filter);

@@ -655,6 +655,11 @@ class TexelGrid {
                                 k == LayoutKind::Octahedral);
         octahedral_ = k == LayoutKind::Octahedral;
         folded_ = octahedral_ || k == LayoutKind::EqualAreaOctahedral;
+        // A light probe under 256 px, whose texels subtend more than 1.4 degrees: its area
+        // element, pi sin(pi r) / r, falls to 0 at the rim faster than a texel's quadratic
+        // model follows (constants 8e-5 off at 16 px, 1.1e-6 at 64), so its pieces are
+        // integrated (quadratureSolidAngle).
+        quadrature_ = exactPieces && k == LayoutKind::Angular && L.spec().size() < 256;
     }
 
     // True when straight lines of this grid's pixels are great-circle arcs within each
@@ -663,6 +668,9 @@ class TexelGrid {
     // solid angle (Moments::w): that of the spherical polygons through their vertices'
     // directions, region by region.
     bool flat() const { return flat_; }
+    // True when the clipped pieces carry their solid angle (Moments::w): exact on a flat
+    // grid, else by quadrature.
+    bool exactPieces() const { return flat_ || quadrature_; }
 
     // True when the path a -> m -> b of source positions crosses a fold of an octahedral
     // square (strictly: touching one is not crossing it), where a footprint's edge has a
@@ -864,6 +872,7 @@ class TexelGrid {
             if (p.n < 3) return Moments{};
             Moments m = polygonMoments(p, ox, oy);
             if (flat_) m.w = flatSolidAngle(p, ch);
+            if (quadrature_) m.w = quadratureSolidAngle(p);
             return m;
         };
         auto piece = [&](int ix, int iy, const Moments& m) {
@@ -953,6 +962,31 @@ class TexelGrid {
         return total;
     }
 
+    // The integral of the area element over polygon p (one chart): a fan of triangles from
+    // its first vertex (signed, so any simple polygon), each by Dunavant's 7-point rule of
+    // degree 5 (1985).
+    double quadratureSolidAngle(const Polygon& p) const {
+        static constexpr double kW[3] = {0.225, 0.132394152788506, 0.125939180544827};
+        static constexpr double kA[3] = {1.0 / 3, 0.059715871789770, 0.797426985353087};
+        static constexpr double kB[3] = {1.0 / 3, 0.470142064105115, 0.101286507323456};
+        const Polygon::Point o = p.v[0];
+        double total = 0;
+        for (int k = 1; k + 1 < p.n; ++k) {
+            const Polygon::Point b = p.v[k], c = p.v[k + 1];
+            const double area = 0.5 * ((b.x - o.x) * (c.y - o.y) - (c.x - o.x) * (b.y - o.y));
+            auto at = [&](double l0, double l1, double l2) {
+                return L_.areaElement(
+                    {l0 * o.x + l1 * b.x + l2 * c.x, l0 * o.y + l1 * b.y + l2 * c.y});
+            };
+            double sum = kW[0] * at(kA[0], kB[0], kB[0]);
+            for (int r = 1; r < 3; ++r)
+                sum += kW[r] * (at(kA[r], kB[r], kB[r]) + at(kB[r], kA[r], kB[r]) +
+                                at(kB[r], kB[r], kA[r]));
+            total += area * sum;
+        }
+        return std::abs(total);
+    }
+
     // The solid angle of polygon p lying within one flat region of chart ch.
     double regionSolidAngle(const Polygon& p, int ch) const {
         Vec3 d[Polygon::kMax];
@@ -979,7 +1013,7 @@ class TexelGrid {
     const Layout& L_;
     const int w_, h_;
     bool periodicX_ = false, multiChart_ = false, hasRects_ = false;
-    bool flat_ = false, octahedral_ = false, folded_ = false;
+    bool flat_ = false, octahedral_ = false, folded_ = false, quadrature_ = false;
 };
 
 // A symmetry shared by two texel grids: a rotation or reflection M of the sphere (one of
@@ -1757,13 +1791,16 @@ class AreaGather {
         EdgeRow topEdges, bottomEdges;
         std::vector<Tap> taps;
         std::vector<Texel> texels;
-        size_t first = 0;      // the current texel's first tap
-        bool sampled = false;  // the current texel has point-sampled sub-texels
+        size_t first = 0;  // the current texel's first tap
+        // The current texel's taps do not measure its solid angle to 1e-6: it has
+        // point-sampled sub-texels, or pieces of a mirror ball's rim texels (whose area
+        // element diverges at the rim, so no model of it holds there).
+        bool approximate = false;
     };
 
-    // byWeights: texels at a rim or with point-sampled sub-texels are divided by their
-    // taps' weights, so that constants stay constant there (the area filter); else by
-    // their exact solid angles, so that the flux they carry is kept (the exact filter).
+    // byWeights: texels at a rim or whose taps are approximate (Cache::approximate) are
+    // divided by their taps' weights, so that constants stay constant there (the area filter); else
+    // by their exact solid angles, so that the flux they carry is kept (the exact filter).
     AreaGather(const Image& src, const Layout& from, const Layout& to,
                std::vector<GridSymmetry> symmetries, bool byWeights)
         : src_(src),
@@ -1928,7 +1965,7 @@ class AreaGather {
                 else
                     edgeLine(a, b, ch, checkedVertex(a, ch), checkedVertex(b, ch), right);
                 leftDone = true;
-                cache.first = cache.taps.size(), cache.sampled = false;
+                cache.first = cache.taps.size(), cache.approximate = false;
                 const bool partial = partialOut(i, j);
                 double r[4];
                 if (partial && clippedTexel(i, j, ch, r)) {
@@ -1952,7 +1989,7 @@ class AreaGather {
                     square({double(i), double(j)}, 1.0, ch, e, 0, cache);
                 }
                 double omega = om[i];
-                if (byWeights_ && (partial || cache.sampled)) {
+                if (byWeights_ && (partial || cache.approximate)) {
                     omega = 0;
                     for (size_t k = cache.first; k < cache.taps.size(); ++k)
                         omega += cache.taps[k].a;
@@ -2176,7 +2213,7 @@ class AreaGather {
     // on the edge of the output's valid region is weighted by its valid fraction (4x4
     // points) and sampled at their mean.
     void point(Vec2 q, double size, int oc, Cache& cache) const {
-        cache.sampled = true;
+        cache.approximate = true;
         double fraction = 1;
         if (outMaybePartial_ && !(to_.inside({q.x - 0.5 * size, q.y - 0.5 * size}) &&
                                   to_.inside({q.x + 0.5 * size, q.y - 0.5 * size}) &&
@@ -2210,8 +2247,9 @@ class AreaGather {
         if (maybePartial_ && from_.texelPartial(i, j)) {
             // (Partial texels have no gradient. Their pieces' solid angles: exact on a flat
             // grid, else partialPieceSolidAngle.)
-            add(cache, i, j, ch, false, grid_.flat() ? m.w : partialPieceSolidAngle(i, j, ch, m),
-                0.0, 0.0);
+            if (from_.singularRim()) cache.approximate = true;
+            add(cache, i, j, ch, false,
+                grid_.exactPieces() ? m.w : partialPieceSolidAngle(i, j, ch, m), 0.0, 0.0);
             return;
         }
         const double* md = rowRho_.empty() ? density(i, j, cache) : &rowDensity_[5 * size_t(j)];
@@ -2219,9 +2257,9 @@ class AreaGather {
             add(cache, i, j, ch, false, md[0], 0.0, 0.0);
             return;
         }
-        const double w = grid_.flat()      ? m.w
-                         : rowRho_.empty() ? pieceSolidAngle(md, m)
-                                           : rowSolidAngle(md, m);
+        const double w = grid_.exactPieces() ? m.w
+                         : rowRho_.empty()   ? pieceSolidAngle(md, m)
+                                             : rowSolidAngle(md, m);
         add(cache, i, j, ch, true, w, md[0] * m.x, md[0] * m.y);
     }
 
@@ -2486,28 +2524,6 @@ class AreaGather {
     std::vector<int> rowLo_, rowHi_;            // partial sources' whole texels per row
 };
 
-// Whether the gather's pieces measure solid angle to about 1e-6 between these layouts, so
-// that it can serve the area filter (constant maps come back constant): from a source whose
-// pieces' solid angles are exact (a lat-long's rows, rowSolidAngle; the flat regions of a
-// cube or an octahedral square, TexelGrid::flat; the equal-area square's constant density)
-// or whose quadratic density model holds to that (the paraboloid; light probes and mirror
-// balls whose texels subtend 1.4 degrees or less: 256 px and more). Footprints across
-// folds are subdivided (TexelGrid::crossesFold), footprints around a cube's corner clipped
-// in every face they reach (TexelGrid::clip), and texels at rims or with point-sampled
-// sub-texels divided by their taps' weights (byWeights). From OpenEXR's edge-sampled
-// layouts too: their border texels are partial, and a partial piece of a small (flat) cube
-// takes its exact solid angle (a larger one partialPieceSolidAngle). And into them: their
-// border texels are half and quarter texels (partial), each the average over its own
-// face's part. (A quarter texel on a peak of the source, a lobe centred on a cube corner,
-// is smaller than the source texel holding the peak and gets that texel's flat top: 5.1e-4
-// off, 6.5x the error of the texels inside, but under the 6.5e-4 of an exact integral of
-// the piecewise-constant source and the mip-map path's 6.7e-4 there; Resample.NoSeams...)
-bool gatherIsExact(const Layout& from) {
-    const LayoutKind k = from.spec().kind;
-    if (k == LayoutKind::Angular || k == LayoutKind::MirrorBall) return from.spec().size() >= 256;
-    return true;
-}
-
 // The largest |value| of each of the nc channels of a row of n texels, into m (zeroed).
 // For RGB, four texels (12 values) at a time in 12 running maxima, which the compiler keeps
 // in vector registers; channel c is every third of them. (A texel loop is scalar: the
@@ -2524,16 +2540,28 @@ void rowMaxAbs(const float* row, int n, int nc, float* m) {
         for (int c = 0; c < nc; ++c) m[c] = std::max(m[c], std::abs(row[c]));
 }
 
-// The exact area filters when they apply: every source value finite (else false, and the
-// mip-map path takes over). Scattering (ExactArea) where its per-thread fixed-point sums
-// and density model take no more memory than the pyramid the mip-map path would build (a
-// third of the source), which holds where the source has about 9x the output's pixels (one
-// thread; 15x for two); otherwise gathering (AreaGather) for the exact filter, and for the
-// area filter where gatherIsExact (else false).
+// The exact area filters: every source value finite (else false, and the mip-map path
+// takes over). Scattering (ExactArea) where its per-thread fixed-point sums and density
+// model take no more memory than the pyramid the mip-map path would build (a third of the
+// source), which holds where the source has about 9x the output's pixels (one thread; 15x
+// for two); otherwise gathering (AreaGather), for every pair of layouts. The gather's
+// pieces measure solid angle to about 1e-6 (constant maps come back constant), so that it
+// serves the area filter too: exact pieces on a lat-long's rows (rowSolidAngle), the flat
+// regions of a cube or an octahedral square (TexelGrid::flat) and the equal-area square's
+// constant density; a quadratic density model elsewhere (the paraboloid, mirror balls,
+// light probes of 256 px and more), quadrature for smaller light probes, whose area
+// element the model does not follow at the rim; partial source texels (rims, OpenEXR's
+// edge-sampled borders) by partialPieceSolidAngle. Footprints across folds are subdivided
+// (TexelGrid::crossesFold), footprints around a cube's corner clipped in every face they
+// reach (TexelGrid::clip), an edge-sampled output's border texels clipped to their half or
+// quarter (clippedTexel), and texels at a disc's rim or with point-sampled sub-texels
+// divided by their taps' weights (byWeights). (A quarter texel of OpenEXR's cube on a peak
+// of the source, a lobe centred on a cube corner, is smaller than the source texel holding
+// the peak and gets that texel's flat top: 5.1e-4 off, 6.5x the error of the texels
+// inside, but under the 6.5e-4 of an exact integral of the piecewise-constant source and
+// the mip-map path's 6.7e-4 there; Resample.NoSeams...)
 bool exactArea(const Image& src, const Layout& from, const Layout& to, int threads,
                const ResampleOptions& opt, ResampleResult* res) {
-    const bool gather =
-        opt.filter == Filter::Exact || (opt.filter == Filter::Area && gatherIsExact(from));
     const size_t inValues = src.pixels.size();
     const size_t outValues = static_cast<size_t>(to.width()) * to.height() * src.channels;
     const size_t budget = inValues * sizeof(float) / 3;
@@ -2545,7 +2573,6 @@ bool exactArea(const Image& src, const Layout& from, const Layout& to, int threa
         budget > shared
             ? static_cast<int>(std::min<size_t>(threads, (budget - shared) / (8 * outValues)))
             : 0;
-    if (maxThreads < 1 && !gather) return false;
     const int nc = src.channels;
     // One pass over the source: its flux (summed as computeFlux does: per row in double,
     // rows in order) and its largest |value| per channel (the fixed-point scale); any NaN

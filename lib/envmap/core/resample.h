@@ -6,19 +6,18 @@
 // output texels by its exact overlap with each (scattering), so the flux is conserved to
 // rounding.
 //
-// Elsewhere (2x, 1:1, magnification), the exact filter for every pair and the area filter
-// for most (not into edge-sampled layouts nor from small discs; gatherIsExact): each output
+// Elsewhere (2x, 1:1, magnification), the exact and area filters for every pair: each output
 // texel's footprint, its edges mapped into the source, clipped against the source's texels
 // (gathering), integrating a limited piecewise-linear reconstruction of the source; the flux is
 // conserved to rounding except at singular points (folds, disc rims, poles), where sub-texels are
 // point-sampled.
 //
-// Otherwise (the fast filter everywhere; the area filter where it does not gather), for
-// every output texel: its centre direction D; the footprint of the texel in the source
-// through the Jacobian of the composite map F = pinv(dD/dp_src) * dD/dp_out (source pixels
-// per output pixel); a pyramid level and an n x m sample grid chosen from F's column
-// lengths (2-4 samples per axis at the level whose texels match the footprint, anisotropy
-// capped by maxSamplesPerAxis); and the solid-angle-weighted average of the bilinearly
+// Otherwise (the fast filter everywhere; the area and exact filters on a source with a NaN
+// or an infinity), for every output texel: its centre direction D; the footprint of the
+// texel in the source through the Jacobian of the composite map F = pinv(dD/dp_src) *
+// dD/dp_out (source pixels per output pixel); a pyramid level and an n x m sample grid chosen from
+// F's column lengths (2-4 samples per axis at the level whose texels match the footprint,
+// anisotropy capped by maxSamplesPerAxis); and the solid-angle-weighted average of the bilinearly
 // reconstructed source over the samples (weights: the output's area element at each sample).
 // Where the map is smooth, the samples' source positions come from a biquadratic fit of the
 // map over 16x16-texel cells, with its error measured and bounded (resample.cpp).

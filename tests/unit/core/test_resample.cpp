@@ -147,12 +147,13 @@ TEST(Resample, EveryPairOfLayoutsMatchesExactTexelAverages) {
 }
 
 TEST(Resample, AreaFilterKeepsConstantsAndFluxAtHalfEqualAndDoubleResolution) {
-    // The area filter gathers below about 9x from every source but discs under 256 px (and
-    // into every layout but OpenEXR's edge-sampled ones): a constant must come back constant
-    // (relative RMSE 1e-6, the check above) with the output at 1/2x, 1x and 2x the
-    // comparable size, OpenEXR's edge-sampled cube and lat-long included, and the flux of a
-    // rough map kept (measured worst: constant 5.1e-7, the OpenEXR lat-long into a cube;
-    // flux 3.5e-7 from the paraboloid, whose rim texels are partial, else 1.4e-8).
+    // The area filter gathers below about 9x between every pair of layouts: a constant must
+    // come back constant (relative RMSE 1e-6, the check above) with the output at 1/2x, 1x
+    // and 2x the comparable size, into OpenEXR's edge-sampled cube and lat-long too and from
+    // discs of 64 px (whose light probe takes quadrature), and the flux of a rough map kept
+    // (measured worst: constant 6.9e-7 and flux 6.1e-7, a 64-px mirror ball magnified 4x,
+    // whose texels reading its rim are divided by their taps' weights; the mip-map path,
+    // which small discs took before, kept their flux to 1e-4 only).
     const std::vector<LayoutSpec> sources = {
         LayoutSpec::withSize(LayoutKind::LatLong, 128),
         LayoutSpec::withSize(LayoutKind::LatLong, 128, Convention::OpenEXR),
@@ -163,7 +164,9 @@ TEST(Resample, AreaFilterKeepsConstantsAndFluxAtHalfEqualAndDoubleResolution) {
         LayoutSpec::withSize(LayoutKind::Angular, 256),
         LayoutSpec::withSize(LayoutKind::MirrorBall, 256),
         LayoutSpec::withSize(LayoutKind::Paraboloid, 128),
-        LayoutSpec::withSize(LayoutKind::EqualAreaOctahedral, 128)};
+        LayoutSpec::withSize(LayoutKind::EqualAreaOctahedral, 128),
+        LayoutSpec::withSize(LayoutKind::Angular, 64),
+        LayoutSpec::withSize(LayoutKind::MirrorBall, 64)};
     const std::vector<LayoutSpec> outputs = {
         LayoutSpec::withSize(LayoutKind::LatLong, 128),
         LayoutSpec::withSize(LayoutKind::Cube, 64, Convention::GL, CubeArrangement::HCross),
@@ -190,7 +193,7 @@ TEST(Resample, AreaFilterKeepsConstantsAndFluxAtHalfEqualAndDoubleResolution) {
                 const double e = constantRelRmse(r.image, 1, *to);
                 const std::string pair = ss.describe() + " -> " + to->spec().describe();
                 EXPECT_LT(e, 1.5e-6) << pair;
-                EXPECT_LT(r.relativeFluxDifference, 5e-7) << pair;
+                EXPECT_LT(r.relativeFluxDifference, 8e-7) << pair;
                 if (e > worstConst) worstConst = e, constPair = pair;
                 if (r.relativeFluxDifference > worstFlux)
                     worstFlux = r.relativeFluxDifference, fluxPair = pair;
