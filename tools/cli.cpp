@@ -69,9 +69,8 @@ void addFileOptions(CLI::App* c, FileArgs& a, const FileOptionsHelp& h) {
     c->add_option("--exposure", a.exposure, "exposure change in stops");
     c->add_option(
         "--filter", a.filter,
-        "area (default: the exact box over each texel; the mip-map below 9x into "
-        "OpenEXR's edge-sampled layouts and from discs under 256 px), exact (the exact box "
-        "for every pair), fast (mip-map, about 2x faster at 1:1), gaussian, "
+        "area (default: the exact box over each texel, constants kept at rims), exact (the "
+        "same box, flux kept at rims), fast (mip-map, about 2x faster at 1:1), gaussian, "
         "bilinear, nearest");
     c->add_option("--threads", a.threads, "worker threads (default: all cores)");
     c->add_option("--format", a.format,

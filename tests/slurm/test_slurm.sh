@@ -102,6 +102,10 @@ JobCompType=jobcomp/none
 ReturnToService=2
 # SIGTERM, then SIGKILL 2 s later: what preemption and time limits do.
 KillWait=2
+# A step still not gone 60 s (the default) after its SIGKILL drains the node, and every
+# later job waits for ever: under a full ctest -j2 on the 2-core VM slurmd once reported
+# the SIGKILLed step "not ending with signals" after 60 s (the test passed alone).
+UnkillableStepTimeout=300
 MinJobAge=600
 JobRequeue=1
 NodeName=$host NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
