@@ -1098,9 +1098,15 @@ bool chartSymmetry(const Layout& L, const Mat3& M, int c, int charts, TexelMap* 
         int oi, oj;
         m->apply(i, j, &oi, &oj);
         if (oi < 0 || oi >= w || oj < 0 || oj >= h) return false;
+        if (charts > 1 && L.chart({oi + 0.5, oj + 0.5}) != m->chart) return false;
         const double dx = unwrap(q.x, oi + 0.5) - (oi + 0.5), dy = q.y - (oj + 0.5);
-        return std::abs(dx) <= 1e-6 && std::abs(dy) <= 1e-6 &&
-               (charts == 1 || L.chart({oi + 0.5, oj + 0.5}) == m->chart);
+        if (std::abs(dx) <= 1e-6 && std::abs(dy) <= 1e-6) return true;
+        // An edge-sampled cube's border texels lie on its face edges, each direction there
+        // in two or three faces: position() names one of them, which may not be the face
+        // M maps this one to. The texel there must then have the same direction.
+        Vec3 d, e;
+        return L.spec().edgeSampled() && L.direction(p, &d) &&
+               L.direction({oi + 0.5, oj + 0.5}, &e) && length(e - M * d) <= 1e-9;
     };
     const int i0 = static_cast<int>(x0), i1 = static_cast<int>(std::ceil(x1)) - 1;
     const int j0 = static_cast<int>(y0), j1 = static_cast<int>(std::ceil(y1)) - 1;

@@ -972,14 +972,16 @@ TEST(ExactGather, SymmetricOrbitsMatchEveryTexelsOwnFootprint) {
         // Lat-long <-> cube: the quarter turns about the pole axis, the mirrors through
         // it (4 with those), times the equator's. A camera layout <-> cube: those about
         // its view axis. Lat-long <-> a camera layout: the half turn about the view axis
-        // and two mirrors. OpenEXR's edge-sampled cube and the paraboloid give none (no
-        // chart rectangles).
+        // and two mirrors. OpenEXR's edge-sampled cube too, whose border texels lie on its
+        // face edges (each direction there in two or three faces). The paraboloid gives
+        // none (no chart rectangles).
         int symmetries;
     };
     const Case cases[] = {
-        {ll, hcross, 16},   {hcross, ll, 16},     {ll, vcross, 16},  {exr, ll, 1},
-        {yawed, hcross, 8}, {angular, vcross, 8}, {ball, hcross, 8}, {hcross, octa, 8},
-        {ll, angular, 4},   {octa, ll, 4},        {para, hcross, 1}, {hcross, para, 1},
+        {ll, hcross, 16},     {hcross, ll, 16},  {ll, vcross, 16},  {exr, ll, 16},
+        {ll, exr, 16},        {angular, exr, 8}, {exr, angular, 8}, {yawed, hcross, 8},
+        {angular, vcross, 8}, {ball, hcross, 8}, {hcross, octa, 8}, {ll, angular, 4},
+        {octa, ll, 4},        {para, hcross, 1}, {hcross, para, 1},
     };
     ResampleOptions direct = exactFilter();
     direct.useSymmetry = false;
