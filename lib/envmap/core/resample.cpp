@@ -2274,11 +2274,11 @@ class AreaGather {
     // the texel only, and a disc's density may not continue smoothly past the rim): the
     // area element's quadratic Taylor model about the piece's centroid, its Hessian from
     // second differences 1/16 px either side, integrated with the piece's central second
-    // moments: a rho(c) + tr(H C) / 2, exact to third order in the piece's size. (The
-    // centroid rule alone, the second-order term dropped, left the paraboloid's rim
-    // pieces 1e-4 of their solid angle off: constants to 2.7e-6.) The centroid rule where
-    // a difference point leaves the valid region (slivers) or where the density diverges
-    // at the rim (the mirror ball).
+    // moments: a rho(c) + tr(H C) / 2, exact to third order in the piece's size. (With the
+    // centroid rule alone, the second-order term dropped, a light probe magnified 2x into a
+    // light probe came back 1.12e-6 off a constant; under 5.1e-7 with it.) The centroid
+    // rule where a difference point leaves the valid region (slivers) or where the density
+    // diverges at the rim (the mirror ball).
     double partialPieceSolidAngle(int i, int j, int ch, const Moments& m) const {
         const Vec2 c{i + 0.5 + m.x / m.a, j + 0.5 + m.y / m.a};
         Vec3 d;
@@ -2560,12 +2560,12 @@ void rowMaxAbs(const float* row, int n, int nc, float* m) {
 // edge-sampled borders) by partialPieceSolidAngle. Footprints across folds are subdivided
 // (TexelGrid::crossesFold), footprints around a cube's corner clipped in every face they
 // reach (TexelGrid::clip), an edge-sampled output's border texels clipped to their half or
-// quarter (clippedTexel), and texels at a disc's rim or with point-sampled sub-texels
-// divided by their taps' weights (byWeights). (A quarter texel of OpenEXR's cube on a peak
-// of the source, a lobe centred on a cube corner, is smaller than the source texel holding
-// the peak and gets that texel's flat top: 5.1e-4 off, 6.5x the error of the texels
-// inside, but under the 6.5e-4 of an exact integral of the piecewise-constant source and
-// the mip-map path's 6.7e-4 there; Resample.NoSeams...)
+// quarter (clippedTexel), and texels at a disc's rim, with point-sampled sub-texels or
+// reading a mirror ball's rim texels divided by their taps' weights (byWeights). (A quarter texel
+// of OpenEXR's cube on a peak of the source, a lobe centred on a cube corner, is smaller than the
+// source texel holding the peak and gets that texel's flat top: 5.1e-4 off, 6.5x the error of the
+// texels inside, but under the 6.5e-4 of an exact integral of the piecewise-constant source and the
+// mip-map path's 6.7e-4 there; Resample.NoSeams...)
 bool exactArea(const Image& src, const Layout& from, const Layout& to, int threads,
                const ResampleOptions& opt, ResampleResult* res) {
     const size_t inValues = src.pixels.size();
