@@ -343,7 +343,7 @@ TEST(Resample, NoSeamsAtFaceEdgesPolesOrTheLatLongSeam) {
         Image c = resample(latImg, *lat, *cube).image;
         Image ref = rasterize(env, *cube, 4);
         const bool partialBorder = arr == CubeArrangement::OpenEXR;
-        const Image floor = partialBorder ? bruteForceBox(latImg, *lat, *cube, 16) : Image();
+        const Image box = partialBorder ? bruteForceBox(latImg, *lat, *cube, 16) : Image();
         auto isSeam = [](int i, int j) {
             const int fi = i % 64, fj = j % 64;
             return fi == 0 || fj == 0 || fi == 63 || fj == 63;
@@ -364,7 +364,7 @@ TEST(Resample, NoSeamsAtFaceEdgesPolesOrTheLatLongSeam) {
                 ++atTheFloor;
                 ASSERT_TRUE(partialBorder) << arrangementName(arr) << " texel " << i << "," << j
                                            << ": " << e << " against " << inner << " inside";
-                const double eFloor = std::abs(floor.at(i, j)[0] - ref.at(i, j)[0]);
+                const double eFloor = std::abs(box.at(i, j)[0] - ref.at(i, j)[0]);
                 EXPECT_LE(e, 1.02 * eFloor + 1e-6) << "exr texel " << i << "," << j;
             }
         std::printf("[seams] %-6s inner %.2e, seam %.2e, %d seam texels above 1.5x inner\n",
