@@ -1688,6 +1688,22 @@ inline float limiterFactor(float c, float lo, float hi, float ext) {
     return lim / std::max(ext, std::numeric_limits<float>::min());
 }
 
+// The second-order fit of an area element about a point, rho(dx, dy) its value at the
+// offset (dx, dy): f = {rho, d/dx, d/dy, d2/dx2, d2/dxdy, d2/dy2} from central differences
+// h either side (nine points). False when rho is not positive at one of them (outside the
+// valid region).
+template <typename Rho>
+bool secondOrderFit(const Rho& rho, double h, double* f) {
+    const double r0 = rho(0, 0), xm = rho(-h, 0), xp = rho(h, 0), ym = rho(0, -h), yp = rho(0, h);
+    const double pp = rho(h, h), pm = rho(h, -h), mp = rho(-h, h), mm = rho(-h, -h);
+    f[0] = r0;
+    f[1] = (xp - xm) / (2 * h), f[2] = (yp - ym) / (2 * h);
+    f[3] = (xp - 2 * r0 + xm) / (h * h);
+    f[4] = (pp - pm - mp + mm) / (4 * h * h);
+    f[5] = (yp - 2 * r0 + ym) / (h * h);
+    return r0 > 0 && xm > 0 && xp > 0 && ym > 0 && yp > 0 && pp > 0 && pm > 0 && mp > 0 && mm > 0;
+}
+
 // The values and limited gradients (AreaGather::spanGradient) of a span of N texels of NC
 // channels whose four neighbours all exist, into g (per texel: values, x slopes, y slopes):
 // v the span's first value, row the stride between rows. The slopes are computed for the
@@ -2282,21 +2298,13 @@ class AreaGather {
     double partialPieceSolidAngle(int i, int j, int ch, const Moments& m) const {
         const Vec2 c{i + 0.5 + m.x / m.a, j + 0.5 + m.y / m.a};
         Vec3 d;
-        const double r0 = from_.tap(c, ch, &d);
-        if (!(r0 > 0) || from_.singularRim()) return m.a * r0;
-        constexpr double h = 1.0 / 16;
-        double r[8];
-        const int off[8][2] = {{-1, 0},  {1, 0},  {0, -1}, {0, 1},
-                               {-1, -1}, {1, -1}, {-1, 1}, {1, 1}};
-        for (int k = 0; k < 8; ++k) {
-            r[k] = from_.tap({c.x + h * off[k][0], c.y + h * off[k][1]}, ch, &d);
-            if (!(r[k] > 0)) return m.a * r0;
-        }
-        const double hxx = (r[0] - 2 * r0 + r[1]) / (h * h), hyy = (r[2] - 2 * r0 + r[3]) / (h * h);
-        const double hxy = (r[7] - r[5] - r[6] + r[4]) / (4 * h * h);
+        auto rho = [&](double dx, double dy) { return from_.tap({c.x + dx, c.y + dy}, ch, &d); };
+        if (from_.singularRim()) return m.a * rho(0, 0);
+        double f[6];
+        if (!secondOrderFit(rho, 1.0 / 16, f)) return m.a * f[0];
         const double cxx = m.xx - m.x * m.x / m.a, cyy = m.yy - m.y * m.y / m.a,
                      cxy = m.xy - m.x * m.y / m.a;
-        return m.a * r0 + 0.5 * (hxx * cxx + 2 * hxy * cxy + hyy * cyy);
+        return m.a * f[0] + 0.5 * (f[3] * cxx + 2 * f[4] * cxy + f[5] * cyy);
     }
 
     // A lat-long piece's solid angle from its row's series rd = {mean, d1 .. d4} (the
@@ -2428,16 +2436,9 @@ class AreaGather {
     // The quadratic density model of a source texel centred at c with solid angle omega
     // (pieceSolidAngle), from the area element at c and a quarter texel around it.
     static void densityModel(const Layout& L, Vec2 c, double omega, double* md) {
-        constexpr double h = 0.25;
         auto rho = [&](double dx, double dy) { return L.areaElement({c.x + dx, c.y + dy}); };
-        const double r0 = rho(0, 0), ym = rho(0, -h), yp = rho(0, h);
+        secondOrderFit(rho, 0.25, md);  // (the texel lies inside the valid region)
         md[0] = omega;
-        md[2] = (yp - ym) / (2 * h);
-        md[5] = (yp - 2 * r0 + ym) / (h * h);
-        const double xm = rho(-h, 0), xp = rho(h, 0);
-        md[1] = (xp - xm) / (2 * h);
-        md[3] = (xp - 2 * r0 + xm) / (h * h);
-        md[4] = (rho(h, h) - rho(h, -h) - rho(-h, h) + rho(-h, -h)) / (4 * h * h);
     }
 
     // The span cache (gatherTexel reads it): a source texel's record is its nc values, then
