@@ -193,7 +193,10 @@ TEST(Resample, AreaFilterKeepsConstantsAndFluxAtHalfEqualAndDoubleResolution) {
                 const double e = constantRelRmse(r.image, 1, *to);
                 const std::string pair = ss.describe() + " -> " + to->spec().describe();
                 EXPECT_LT(e, 1.5e-6) << pair;
-                EXPECT_LT(r.relativeFluxDifference, 8e-7) << pair;
+                // (A small mirror ball's texels reading its rim are divided by their taps'
+                // weights, which costs flux: 6.1e-7 measured; every other source 3.5e-7.)
+                const bool smallBall = ss.kind == LayoutKind::MirrorBall && ss.size() < 256;
+                EXPECT_LT(r.relativeFluxDifference, smallBall ? 8e-7 : 5e-7) << pair;
                 if (e > worstConst) worstConst = e, constPair = pair;
                 if (r.relativeFluxDifference > worstFlux)
                     worstFlux = r.relativeFluxDifference, fluxPair = pair;
