@@ -5,7 +5,10 @@
 #include <envmap/core/parallel.h>
 #include <envmap/io/gpu_texture.h>
 #include <envmap/io/image_io.h>
+#include <envmap/io/input_files.h>
+#include <envmap/io/output_file.h>
 #include <envmap/io/temporary_files.h>
+#include <fcntl.h>
 #include <png.h>
 #include <unistd.h>
 
@@ -18,6 +21,7 @@
 #include <filesystem>
 #include <limits>
 #include <set>
+#include <system_error>
 
 namespace fs = std::filesystem;
 namespace envmap {
@@ -247,7 +251,87 @@ void vetPngData(const std::string& path) {
                     path + ": corrupt or truncated PNG: " + oneLine(problem.message));
 }
 
-std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
+// The budget for a decoded image: refused from the header's numbers, before any decode.
+void checkDecodedBudget(const std::string& path, double width, double height, double channels,
+                        size_t budget) {
+    const double bytes = width * height * channels * sizeof(float);
+    if (bytes > double(budget))
+        throw Error(ErrorKind::Input,
+                    path + ": " + std::to_string(static_cast<long long>(width)) + "x" +
+                        std::to_string(static_cast<long long>(height)) + "x" +
+                        std::to_string(static_cast<long long>(channels)) + " needs " +
+                        std::to_string(static_cast<long long>(bytes / (1 << 20))) +
+                        " MiB as float, over the memory budget of " + std::to_string(budget >> 20) +
+                        " MiB",
+                    Remedy::MemoryBudget);
+}
+
+// A PFM header ("PF" or "Pf", width, height, scale, each separated by white space, then one
+// white-space byte and the rows: Paul Debevec's PFM description) checked against the file,
+// because OpenImageIO's reader fails on a bad one without saying why.
+void vetPfm(const std::string& path, size_t budget) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return;
+    std::fseek(f, 0, SEEK_END);
+    const long size = std::ftell(f);
+    std::fseek(f, 0, SEEK_SET);
+    char head[128] = {0};
+    const size_t n = std::fread(head, 1, sizeof head - 1, f);
+    std::fclose(f);
+    auto fail = [&](const std::string& why) {
+        throw Error(ErrorKind::Input, path + ": corrupt PFM: " + why);
+    };
+    size_t k = 2;
+    auto field = [&](const char* what) {
+        while (k < n && std::isspace(static_cast<unsigned char>(head[k]))) ++k;
+        const size_t b = k;
+        while (k < n && !std::isspace(static_cast<unsigned char>(head[k]))) ++k;
+        if (b == k || k >= n) fail(std::string("the header has no ") + what);
+        return std::string(head + b, k - b);
+    };
+    const int nc = head[1] == 'F' ? 3 : 1;
+    const std::string ws = field("width"), hs = field("height"), ss = field("scale");
+    char* end = nullptr;
+    const double w = std::strtod(ws.c_str(), &end);
+    const bool wOk = *end == '\0';
+    const double h = std::strtod(hs.c_str(), &end);
+    const bool hOk = *end == '\0';
+    const double scale = std::strtod(ss.c_str(), &end);
+    if (!wOk || !hOk || !(w >= 1) || !(h >= 1) || w != std::floor(w) || h != std::floor(h) ||
+        w > 1e6 || h > 1e6)
+        fail("width '" + ws.substr(0, 20) + "' and height '" + hs.substr(0, 20) +
+             "' are not positive whole numbers");
+    if (*end != '\0' || !std::isfinite(scale) || scale == 0)
+        fail("scale '" + ss.substr(0, 20) + "' is not a non-zero number");
+    checkDecodedBudget(path, w, h, nc, budget);
+    const double data = w * h * nc * sizeof(float), available = double(size) - double(k + 1);
+    if (data > available)
+        fail(std::to_string(static_cast<long long>(w)) + "x" +
+             std::to_string(static_cast<long long>(h)) + " needs " +
+             std::to_string(static_cast<long long>(data)) + " bytes of pixels; the file has " +
+             std::to_string(static_cast<long long>(std::max(0.0, available))));
+}
+
+// A PNG's size from its IHDR chunk (PNG spec 11.2.2), so that the budget is checked before
+// the vetting decode: a 1.5 MB file may decode to 1.5 GB, which took 10 s to refuse.
+void checkPngBudget(const std::string& path, size_t budget) {
+    unsigned char h[26] = {0};
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return;
+    const size_t n = std::fread(h, 1, sizeof h, f);
+    std::fclose(f);
+    if (n < sizeof h || std::memcmp(h + 12, "IHDR", 4) != 0)
+        throw Error(ErrorKind::Input, path + ": corrupt PNG: no IHDR chunk first");
+    auto be32 = [&](int at) {
+        return double((uint32_t(h[at]) << 24) | (uint32_t(h[at + 1]) << 16) |
+                      (uint32_t(h[at + 2]) << 8) | h[at + 3]);
+    };
+    const int colourType = h[25];
+    const double channels = colourType == 0 ? 1 : colourType == 4 ? 2 : colourType == 6 ? 4 : 3;
+    checkDecodedBudget(path, be32(16), be32(20), channels, budget);
+}
+
+std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path, size_t budget) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error(ErrorKind::Input, path + ": no such file");
     if (fs::is_directory(path, ec)) throw Error(ErrorKind::Input, path + ": is a directory");
@@ -257,10 +341,21 @@ std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
             ErrorKind::Input,
             path + ": not a format envmap reads (OpenEXR, Radiance HDR, PFM, TIFF, PNG, JPEG)");
     if (std::string(format) == "openexr") vetOpenExrHeader(path);
-    if (std::string(format) == "png") vetPngChunks(path), vetPngData(path);
+    if (std::string(format) == "png")
+        vetPngChunks(path), checkPngBudget(path, budget), vetPngData(path);
+    if (std::string(format) == "pnm") vetPfm(path, budget);
     auto in = OIIO::ImageInput::create(format);
     OIIO::ImageSpec spec;
-    if (!in || !in->open(path, spec)) {
+    bool opened = false;
+    try {
+        opened = in && in->open(path, spec);
+    } catch (const std::system_error& e) {
+        // OpenEXR starts its thread pool in open(); under a process limit (ulimit -u) that
+        // throws.
+        throw Error(ErrorKind::Input,
+                    path + ": cannot start the decoder's threads: " + std::string(e.what()));
+    }
+    if (!opened) {
         const std::string why = in ? in->geterror() : OIIO::geterror();
         throw Error(ErrorKind::Input, path + ": cannot read image: " + oneLine(why));
     }
@@ -311,29 +406,25 @@ Temp beginTemp(const std::string& path, const WriteOptions& opt) {
 // integer PNM, so envmap writes PFM itself: "PF" (RGB) or "Pf" (grey), the size, a negative
 // scale for little-endian, then float rows bottom to top.
 void writePfm(Temp& tmp, const std::string& path, const Image& img, int nc, int x0, int w) {
-    std::FILE* f = std::fopen(tmp.path.c_str(), "wb");
-    auto fail = [&](const std::string& why) {
-        if (f) std::fclose(f);
-        tmp.discard();
-        throw Error(ErrorKind::Output, path + ": " + why);
-    };
-    if (!f) fail(std::string("cannot write: ") + std::strerror(errno));
+    OutputFile f(tmp.path);
     const bool little = [] {
         const uint16_t one = 1;
         return *reinterpret_cast<const uint8_t*>(&one) == 1;
     }();
-    std::fprintf(f, "%s\n%d %d\n%s\n", nc == 3 ? "PF" : "Pf", w, img.height,
-                 little ? "-1.0" : "1.0");
+    char header[64];
+    const int n = std::snprintf(header, sizeof header, "%s\n%d %d\n%s\n", nc == 3 ? "PF" : "Pf", w,
+                                img.height, little ? "-1.0" : "1.0");
+    f.write(header, static_cast<size_t>(n));
     std::vector<float> row(static_cast<size_t>(w) * nc);
-    for (int j = img.height - 1; j >= 0; --j) {
+    for (int j = img.height - 1; j >= 0 && f.failure().empty(); --j) {
         for (int i = 0; i < w; ++i)
             for (int c = 0; c < nc; ++c) row[size_t(i) * nc + c] = img.at(x0 + i, j)[c];
-        if (std::fwrite(row.data(), sizeof(float), row.size(), f) != row.size())
-            fail(std::string("write failed: ") + std::strerror(errno));
+        f.write(row.data(), row.size() * sizeof(float));
     }
-    if (std::fclose(f) != 0) {
-        f = nullptr;
-        fail(std::string("write failed: ") + std::strerror(errno));
+    const std::string why = f.finish();
+    if (!why.empty()) {
+        tmp.discard();
+        throw Error(ErrorKind::Output, path + ": " + why);
     }
 }
 
@@ -344,12 +435,7 @@ Temp writeTemp(const std::string& path, const Image& img, const WriteOptions& op
                int w = -1) {
     if (w < 0) w = img.width;
     const std::string ext = lowerExt(path);
-    const fs::path dir = fs::path(path).parent_path();
-    std::error_code ec;
-    if (!dir.empty() && !fs::is_directory(dir, ec))
-        throw Error(ErrorKind::Output, path + ": folder " + dir.string() + " does not exist");
-    if (!opt.overwrite && fs::exists(path, ec))
-        throw Error(ErrorKind::Output, path + ": exists", Remedy::Overwrite);
+    checkOutput(path, opt);
 
     // Formats that cannot hold every channel take the first ones that fit.
     int nc = img.channels;
@@ -363,8 +449,7 @@ Temp writeTemp(const std::string& path, const Image& img, const WriteOptions& op
         writePfm(tmp, path, img, nc, x0, w);
         return tmp;
     }
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out)
+    if (!OIIO::ImageOutput::create(path))
         throw Error(ErrorKind::Output,
                     path + ": no writer for this file type: " + oneLine(OIIO::geterror()));
     OIIO::ImageSpec spec(w, img.height, nc, toTypeDesc(type));
@@ -383,16 +468,33 @@ Temp writeTemp(const std::string& path, const Image& img, const WriteOptions& op
     if (img.metadata.count("oiio:UnassociatedAlpha")) spec.attribute("oiio:UnassociatedAlpha", 1);
     if (!opt.compression.empty()) spec.attribute("compression", opt.compression);
     Temp tmp = beginTemp(path, opt);
+    // Declared before the encoder, so that it outlives it.
+    OutputFile file(tmp.path);
+    std::unique_ptr<OIIO::ImageOutput> out;
     auto fail = [&](const std::string& why) {
         out.reset();
+        file.finish();
         tmp.discard();
         throw Error(ErrorKind::Output, path + ": " + oneLine(why));
     };
-    if (!out->open(tmp.path, spec)) fail("cannot write: " + out->geterror());
+    // The file's own error first: what an encoder says of a failed write is often vaguer.
+    auto failWith = [&](const std::string& encoderSays) {
+        fail(file.failure().empty() ? encoderSays : file.failure());
+    };
+    if (!file.failure().empty()) fail(file.failure());
+    out = OIIO::ImageOutput::create(path, &file);
+    if (!out) fail("no writer for this file type: " + OIIO::geterror());
+    bool opened = false;
+    try {
+        opened = out->open(tmp.path, spec);
+    } catch (const std::system_error& e) {
+        fail(std::string("cannot start the encoder's threads: ") + e.what());
+    }
+    if (!opened) failWith("cannot write: " + out->geterror());
     const OIIO::stride_t xstride = img.channels * sizeof(float);
     if (w == img.width) {
         if (!out->write_image(OIIO::TypeDesc::FLOAT, img.at(x0, 0), xstride, xstride * img.width))
-            fail("write failed: " + out->geterror());
+            failWith("write failed: " + out->geterror());
     } else {
         // OpenImageIO encodes a region that is not contiguous (a face of a cube strip) from a
         // zero-filled copy of the whole region (ImageOutput::to_native_rectangle): its size in
@@ -408,25 +510,73 @@ Temp writeTemp(const std::string& path, const Image& img, const WriteOptions& op
                 std::copy(img.at(x0, j), img.at(x0, j) + rowFloats,
                           band.data() + size_t(j - y0) * rowFloats);
             if (!out->write_scanlines(y0, y1, 0, OIIO::TypeDesc::FLOAT, band.data()))
-                fail("write failed: " + out->geterror());
+                failWith("write failed: " + out->geterror());
         }
     }
-    if (!out->close()) fail("write failed: " + out->geterror());
+    if (!out->close()) failWith("write failed: " + out->geterror());
+    out.reset();
+    // Every byte the encoder wrote, and the close: some encoders report neither.
+    if (const std::string why = file.finish(); !why.empty()) fail(why);
     return tmp;
 }
 
-void commit(Temp& tmp, const std::string& path) {
-    std::error_code ec;
-    fs::rename(tmp.path, path, ec);
-    if (ec) {
+// Renames the finished temporary into place. Without overwrite the rename itself refuses an
+// existing file (RENAME_NOREPLACE, or link(2) where the filesystem lacks it): of two
+// processes writing the same new output, one succeeds and the other is told it exists.
+void commit(Temp& tmp, const std::string& path, const WriteOptions& opt) {
+    int rc = 0;
+    if (opt.overwrite) {
+        rc = ::rename(tmp.path.c_str(), path.c_str());
+    } else {
+        rc = ::renameat2(AT_FDCWD, tmp.path.c_str(), AT_FDCWD, path.c_str(), RENAME_NOREPLACE);
+        if (rc != 0 && (errno == EINVAL || errno == ENOSYS)) {
+            rc = ::link(tmp.path.c_str(), path.c_str());
+            if (rc == 0) ::unlink(tmp.path.c_str());
+        }
+    }
+    if (rc != 0) {
+        const int err = errno;
         tmp.discard();
+        if (err == EEXIST)
+            throw Error(ErrorKind::Output, path + ": exists (written by another process meanwhile)",
+                        Remedy::Overwrite);
         throw Error(ErrorKind::Output,
-                    path + ": cannot rename the finished file into place: " + ec.message());
+                    path + ": cannot rename the finished file into place: " + std::strerror(err));
     }
     tmp.untrack();
 }
 
+// The end of one file's write: renamed into place, or handed to its group.
+void finish(Temp& tmp, const std::string& path, const WriteOptions& opt) {
+    if (!opt.group) return commit(tmp, path, opt);
+    opt.group->add({tmp.path, path, opt.overwrite, tmp.registry, tmp.slot});
+}
+
 }  // namespace
+
+OutputGroup::~OutputGroup() {
+    for (const Finished& f : files_) {
+        Temp t{f.temporary, f.registry, f.slot};
+        t.discard();
+    }
+}
+
+void OutputGroup::add(Finished file) {
+    files_.push_back(std::move(file));
+}
+
+void OutputGroup::commit() {
+    while (!files_.empty()) {
+        const Finished f = files_.front();
+        files_.erase(files_.begin());
+        Temp t{f.temporary, f.registry, f.slot};
+        WriteOptions o;
+        o.overwrite = f.overwrite;
+        envmap::commit(t, f.path, o);
+    }
+}
+
+namespace {}  // namespace
 
 namespace {
 
@@ -457,7 +607,7 @@ FileInfo readFileInfo(const std::string& path) {
         readTextureImage(path, {}, &fi);
         return fi;
     }
-    auto in = openInput(path);
+    auto in = openInput(path, defaultMemoryBudget());
     FileInfo fi = infoFromSpec(*in, in->spec());
     int levels = 1;
     while (in->seek_subimage(0, levels)) ++levels;
@@ -473,15 +623,29 @@ std::string readAttribute(const std::string& path, const std::string& name) {
         const auto it = t.metadata.find(name);
         return it == t.metadata.end() ? "" : it->second;
     }
-    auto in = openInput(path);
+    auto in = openInput(path, defaultMemoryBudget());
     return in->spec().get_string_attribute(name);
 }
 
-Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info) {
+namespace {
+
+// A thread that OpenEXR's or OpenImageIO's pools cannot start (a process limit: ulimit -u)
+// throws std::system_error from inside the codec; it becomes the one error type, naming
+// the file.
+template <class Work>
+auto namingThreadFailures(const std::string& path, ErrorKind kind, Work&& work) {
+    try {
+        return work();
+    } catch (const std::system_error& e) {
+        throw Error(kind, path + ": cannot start the codec's threads: " + std::string(e.what()));
+    }
+}
+
+Image readImageUnguarded(const std::string& path, const ReadOptions& opt, FileInfo* info) {
     if (textureContainerOf(path)) return readTextureImage(path, opt, info);
-    auto in = openInput(path);
-    const OIIO::ImageSpec spec = in->spec();
     const size_t budget = opt.maxBytes ? opt.maxBytes : defaultMemoryBudget();
+    auto in = openInput(path, budget);
+    const OIIO::ImageSpec spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
         throw Error(ErrorKind::Input, path + ": empty image (" + std::to_string(spec.width) + "x" +
                                           std::to_string(spec.height) + ", " +
@@ -490,15 +654,8 @@ Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info)
         throw Error(ErrorKind::Input, path + ": " + std::to_string(spec.nchannels) +
                                           " channels (at most 64 supported)");
     if (opt.checkSize) opt.checkSize(spec.width, spec.height);
+    checkDecodedBudget(path, spec.width, spec.height, spec.nchannels, budget);
     const double bytes = double(spec.width) * spec.height * spec.nchannels * sizeof(float);
-    if (bytes > double(budget))
-        throw Error(ErrorKind::Input,
-                    path + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                        "x" + std::to_string(spec.nchannels) + " needs " +
-                        std::to_string(static_cast<long long>(bytes / (1 << 20))) +
-                        " MiB as float, over the memory budget of " + std::to_string(budget >> 20) +
-                        " MiB",
-                    Remedy::MemoryBudget);
     // The decoder allocates a whole tile at a time: a forged tile size (a 64x64 image with
     // 69094x4616 tiles, found by fuzzing) would make it allocate gigabytes.
     if (spec.tile_width > 0) {
@@ -524,8 +681,11 @@ Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info)
     const OIIO::TypeDesc as = spec.format == OIIO::TypeDesc::FLOAT && spec.channelformats.empty()
                                   ? OIIO::TypeDesc::UNKNOWN
                                   : OIIO::TypeDesc::FLOAT;
+    // The first of the reader's errors: libtiff reports one per strip it could not read.
     auto corrupt = [&](const OIIO::ImageInput& r) {
-        return Error(ErrorKind::Input, path + ": corrupt or truncated: " + oneLine(r.geterror()));
+        const std::string all = r.geterror();
+        return Error(ErrorKind::Input,
+                     path + ": corrupt or truncated: " + oneLine(all.substr(0, all.find('\n'))));
     };
     const int bands =
         std::string(in->format_name()) == "openexr" && spec.tile_width == 0 && !spec.deep
@@ -538,7 +698,7 @@ Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info)
         const size_t rowFloats = size_t(spec.width) * spec.nchannels;
         parallelFor(bands, bands, [&](int b) {
             const int y0 = spec.height * b / bands, y1 = spec.height * (b + 1) / bands;
-            std::unique_ptr<OIIO::ImageInput> own = b == 0 ? nullptr : openInput(path);
+            std::unique_ptr<OIIO::ImageInput> own = b == 0 ? nullptr : openInput(path, budget);
             OIIO::ImageInput& r = b == 0 ? *in : *own;
             const OIIO::ImageSpec& rs = r.spec();
             if (rs.width != spec.width || rs.height != spec.height || rs.x != spec.x ||
@@ -552,8 +712,57 @@ Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info)
     } else if (!in->read_image(0, 0, 0, spec.nchannels, as, img.pixels.data())) {
         throw corrupt(*in);
     }
+    // Some decoders fill what a truncated file lacks (libjpeg: grey, libtiff: zeros), say so
+    // only through the reader's error, and return success.
+    if (in->has_error()) throw corrupt(*in);
     if (info) *info = infoFromSpec(*in, spec);
     return img;
+}
+
+}  // namespace
+
+Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info) {
+    return namingThreadFailures(path, ErrorKind::Input,
+                                [&] { return readImageUnguarded(path, opt, info); });
+}
+
+void checkOutput(const std::string& path, const WriteOptions& opt) {
+    if (path.empty()) throw Error(ErrorKind::Usage, "an output path is empty");
+    const fs::path dir = fs::path(path).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !fs::is_directory(dir, ec))
+        throw Error(ErrorKind::Output, path + ": folder " + dir.string() + " does not exist");
+    if (opt.inputs) {
+        const std::string input = opt.inputs->find(path);
+        if (!input.empty())
+            throw Error(ErrorKind::Usage,
+                        path + ": " +
+                            (input == path ? std::string("is an input")
+                                           : "is the same file as the input " + input) +
+                            " of this run; envmap never overwrites its inputs");
+    }
+    const fs::file_status st = fs::symlink_status(path, ec);
+    if (ec || !fs::exists(st)) return;
+    if (fs::is_directory(fs::status(path, ec)))
+        throw Error(ErrorKind::Output, path + ": is a folder");
+    if (!opt.overwrite) throw Error(ErrorKind::Output, path + ": exists", Remedy::Overwrite);
+    if (opt.replaceOnlyOwnFiles && !madeByEnvmap(path))
+        throw Error(ErrorKind::Output, path + ": exists and was not made by envmap; not replaced",
+                    Remedy::Overwrite);
+}
+
+bool madeByEnvmap(const std::string& path) {
+    try {
+        if (!readAttribute(path, "envmap:batch_options_hash").empty()) return true;
+        const std::string ext = lowerExt(path);
+        if (ext == ".hdr" || ext == ".rgbe" || ext == ".pfm" || ext == ".jpg" || ext == ".jpeg" ||
+            ext == ".dds") {
+            readFileInfo(path);
+            return true;
+        }
+    } catch (const Error&) {
+    }
+    return false;
 }
 
 PixelType resolveOutputType(const std::string& path, const Image& img, const WriteOptions& opt) {
@@ -573,27 +782,21 @@ PixelType resolveOutputType(const std::string& path, const Image& img, const Wri
 }
 
 void writeImage(const std::string& path, const Image& img, const WriteOptions& opt) {
-    Temp tmp = writeTemp(path, img, opt);
-    commit(tmp, path);
+    Temp tmp =
+        namingThreadFailures(path, ErrorKind::Output, [&] { return writeTemp(path, img, opt); });
+    finish(tmp, path, opt);
 }
 
 void writeTextFile(const std::string& path, const std::string& content, const WriteOptions& opt) {
-    std::error_code ec;
-    if (!opt.overwrite && fs::exists(path, ec))
-        throw Error(ErrorKind::Output, path + ": exists", Remedy::Overwrite);
+    checkOutput(path, opt);
     Temp tmp = beginTemp(path, opt);
-    FILE* f = std::fopen(tmp.path.c_str(), "wb");
-    const bool ok = f && std::fwrite(content.data(), 1, content.size(), f) == content.size();
-    if (f && std::fclose(f) != 0 && ok) {
+    OutputFile f(tmp.path);
+    f.write(content.data(), content.size());
+    if (const std::string why = f.finish(); !why.empty()) {
         tmp.discard();
-        throw Error(ErrorKind::Output, path + ": write failed: " + std::strerror(errno));
+        throw Error(ErrorKind::Output, path + ": " + why);
     }
-    if (!ok) {
-        const std::string why = std::strerror(errno);
-        tmp.discard();
-        throw Error(ErrorKind::Output, path + ": cannot write: " + why);
-    }
-    commit(tmp, path);
+    finish(tmp, path, opt);
 }
 
 bool isFacePattern(const std::string& p) {
@@ -680,14 +883,23 @@ void writeSideBySide(const std::vector<std::string>& files, const Image& img,
     each.type = resolveOutputType(files[0], img, opt);
     std::vector<Temp> temps(files.size());
     try {
-        parallelFor(static_cast<int>(files.size()), 0,
-                    [&](int k) { temps[k] = writeTemp(files[k], img, each, k * n, n); });
+        parallelFor(static_cast<int>(files.size()), 0, [&](int k) {
+            temps[k] = namingThreadFailures(files[k], ErrorKind::Output, [&] {
+                return writeTemp(files[k], img, each, k * n, n);
+            });
+        });
     } catch (...) {
         for (Temp& t : temps)
             if (!t.path.empty()) t.discard();
         throw;
     }
-    for (size_t k = 0; k < files.size(); ++k) commit(temps[k], files[k]);
+    // Six faces are one output: finished together, then renamed (or handed to the caller's
+    // group) together.
+    OutputGroup faces;
+    WriteOptions each2 = opt;
+    each2.group = opt.group ? opt.group : &faces;
+    for (size_t k = 0; k < files.size(); ++k) finish(temps[k], files[k], each2);
+    if (!opt.group) faces.commit();
 }
 }  // namespace
 

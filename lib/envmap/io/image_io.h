@@ -10,10 +10,12 @@
 #pragma once
 
 #include <envmap/core/image.h>
+#include <envmap/io/input_files.h>
 #include <envmap/io/temporary_files.h>
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,25 +52,74 @@ FileInfo readFileInfo(const std::string& path);
 // readFileInfo.
 std::string readAttribute(const std::string& path, const std::string& name);
 
+class OutputGroup;
+
 struct WriteOptions {
     PixelType type = PixelType::Auto;  // Auto: half for EXR (float if a value needs it or
                                        // the source was float), RGBE for .hdr, float for
                                        // PFM/TIFF, uint8 for PNG/JPEG
     std::string compression;           // EXR: none, zip, zips, piz, rle, pxr24, b44, dwaa...
     bool overwrite = false;
+    // With overwrite: replace only files that envmap made (madeByEnvmap), as batch does
+    // unless forced; another file in the way is refused.
+    bool replaceOnlyOwnFiles = false;
+    // The files the run reads: an output that resolves to one of them is refused, with or
+    // without overwrite (input_files.h). Null: none known.
+    std::shared_ptr<const InputFiles> inputs;
     PixelType sourceType = PixelType::Float;  // the input file's type, for Auto
     // Where temporaries in progress are registered, for the caller's signal handler
     // (temporary_files.h); null: not registered.
     TemporaryFiles* temporaries = nullptr;
+    // Non-null: the write finishes its file under the temporary name and leaves the rename
+    // to the group's commit() (OutputGroup).
+    OutputGroup* group = nullptr;
     // Receives one-line notices that are not errors (a stale temporary removed); may be
     // called from worker threads, one call at a time per write.
     std::function<void(const std::string&)> notice;
 };
 
+// Outputs written together (the levels of a chain, a map and its JSON): each is finished
+// under its temporary name before any is renamed into place, so that a failure in the last
+// one (a full disk) leaves every file that was there as it was. Pass it to the writes
+// through WriteOptions::group, then commit(); destroyed uncommitted, it removes the
+// temporaries.
+class OutputGroup {
+  public:
+    struct Finished {
+        std::string temporary, path;
+        bool overwrite = false;
+        TemporaryFiles* registry = nullptr;
+        int slot = -1;
+    };
+    OutputGroup() = default;
+    OutputGroup(const OutputGroup&) = delete;
+    OutputGroup& operator=(const OutputGroup&) = delete;
+    ~OutputGroup();
+    void add(Finished file);
+    // Renames every finished file into place. Throws Error(Output) when one cannot be; the
+    // files renamed before it stay (each is complete), the rest are removed.
+    void commit();
+
+  private:
+    std::vector<Finished> files_;
+};
+
+// The one rule for every file envmap writes, checked before any work and again by every
+// write: the folder exists; the path is not a folder and does not resolve to an input
+// (Error(Usage)); an existing file is replaced only with overwrite (Error(Output,
+// Remedy::Overwrite)), and with replaceOnlyOwnFiles only if madeByEnvmap.
+void checkOutput(const std::string& path, const WriteOptions& options);
+
+// True if `path` is a file a batch job of envmap wrote: it carries the batch options hash,
+// or, in a format that keeps no metadata (.hdr, .pfm, .jpg, .dds), it reads as an image.
+bool madeByEnvmap(const std::string& path);
+
 // The pixel type writeImage would use for `path` under `options`.
 PixelType resolveOutputType(const std::string& path, const Image& img, const WriteOptions& options);
 
-// Throws Error(Output); on failure no file is left at `path` or at the temporary name.
+// Throws Error(Output); on failure no file is left at `path` or at the temporary name, and
+// a file that was at `path` is untouched. Every byte written and the close are checked
+// (output_file.h). Without overwrite the rename refuses a file that appeared meanwhile.
 void writeImage(const std::string& path, const Image& img, const WriteOptions& options);
 
 // A text file (JSON, HTML, SVG) written like an image: to a temporary name, renamed when

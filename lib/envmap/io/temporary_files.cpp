@@ -1,5 +1,6 @@
 #include <dirent.h>
 #include <envmap/core/error.h>
+#include <envmap/core/hash.h>
 #include <envmap/io/temporary_files.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -27,9 +28,22 @@ std::string hostName() {
     return h;
 }
 
-// ".NAME.envmap-tmp-" for `path`.
+// ".NAME.envmap-tmp-" for `path`. The temporary's name adds about 40 bytes and the host
+// name to NAME, and must stay within NAME_MAX (255 bytes on Linux filesystems): a longer
+// NAME is cut, on a UTF-8 character boundary, and followed by a hash of the whole name so
+// that two long names sharing a beginning keep distinct temporaries.
 std::string prefixFor(const fs::path& p) {
-    return "." + p.filename().string() + kMarker;
+    std::string name = p.filename().string();
+    const size_t room = 255 - (1 + std::strlen(kMarker) + hostName().size() + 1 + 10 + 1 + 8 +
+                               p.extension().string().size());
+    if (name.size() > room) {
+        size_t cut = room > 17 ? room - 17 : 0;
+        while (cut > 0 && (static_cast<unsigned char>(name[cut]) & 0xC0) == 0x80) --cut;
+        char hash[18];
+        std::snprintf(hash, sizeof hash, "~%016llx", static_cast<unsigned long long>(fnv1a(name)));
+        name = name.substr(0, cut) + hash;
+    }
+    return "." + name + kMarker;
 }
 
 }  // namespace
