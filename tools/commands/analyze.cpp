@@ -68,7 +68,7 @@ int run(const Args& a) {
                           {"width", r.matched->width},
                           {"height", r.matched->height}};
         if (!r.written.empty()) j["written"] = r.written;
-        std::cout << j.dump(2) << "\n";
+        std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
         return 0;
     }
     if (r.analysis) std::cout << toText(*r.analysis);
@@ -107,7 +107,8 @@ void addAnalyze(CLI::App& app, Commands& commands) {
                   "write DIR/index.html comparing layouts at a texel budget");
     c->add_option("--layouts", a->layouts, "layouts of the report, comma-separated (default all)");
     c->add_option("--texels", a->texels, "texel budget of the report (default 6000000)");
-    c->add_option("--threads", a->threads, "worker threads (default: all cores)");
+    c->add_option("--threads", a->threads, "worker threads (default: all cores)")
+        ->check(CLI::Range(0, kMaxThreads));
     c->add_flag("--json", a->json, "JSON on stdout");
     c->add_flag("--force", a->force, "replace existing heatmap files");
     commands.push_back({c, [a] { return run(*a); }});

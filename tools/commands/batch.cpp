@@ -37,11 +37,15 @@ std::map<std::string, std::string> runContext() {
 }
 
 int runMerge(const Args& a) {
+    WriteOptions wo;
+    wo.overwrite = true;
+    auto inputs = std::make_shared<InputFiles>();
+    inputs->add(a.files);
+    wo.inputs = inputs;
+    attach(wo);
+    if (!a.report.empty()) checkOutput(a.report, wo);
     const MergedReport m = mergeReports(a.files);
     if (!a.report.empty()) {
-        WriteOptions wo;
-        wo.overwrite = true;
-        attach(wo);
         writeTextFile(a.report, toJson(m) + "\n", wo);
     }
     if (!a.quiet) std::printf("%s", toText(m).c_str());
@@ -79,6 +83,12 @@ int run(const Args& a) {
                     "--merge-reports)");
     const std::vector<BatchJob> jobs = loadManifest(a.files[0]);
     BatchOptions o;
+    o.inputs = batchInputs(jobs, {a.files[0]});
+    WriteOptions reportWrite;
+    reportWrite.overwrite = true;
+    reportWrite.inputs = o.inputs;
+    attach(reportWrite);
+    if (!a.report.empty()) checkOutput(a.report, reportWrite);
     o.jobs = a.jobs;
     if (a.jobs < 1) throw Error(ErrorKind::Usage, "-j must be at least 1");
     if (!a.maxMemory.empty()) o.maxMemory = parseByteSize(a.maxMemory, "--max-memory");
@@ -101,12 +111,7 @@ int run(const Args& a) {
     BatchResult r = runBatch(jobs, o);
     r.context = runContext();
     if (tty) std::fprintf(stderr, "\r\033[K");
-    if (!a.report.empty()) {
-        WriteOptions wo;
-        wo.overwrite = true;
-        attach(wo);
-        writeTextFile(a.report, toJson(r) + "\n", wo);
-    }
+    if (!a.report.empty()) writeTextFile(a.report, toJson(r) + "\n", reportWrite);
     for (const JobResult& j : r.jobs) {
         for (const std::string& n : j.notices)
             std::fprintf(stderr, "envmap: job %d: %s\n", j.manifestIndex, n.c_str());

@@ -40,7 +40,8 @@ void addCommonOptions(CLI::App* c, Args& a) {
     c->add_option("--diff-width", a.diffWidth, "width of the --diff lat-long (default 1024)");
     c->add_option("--fail-above", a.failAbove,
                   "exit with status 3 when the worst channel's relative RMSE exceeds this");
-    c->add_option("--threads", a.threads, "worker threads (default: all cores)");
+    c->add_option("--threads", a.threads, "worker threads (default: all cores)")
+        ->check(CLI::Range(0, kMaxThreads));
     c->add_flag("--json", a.json, "JSON on stdout");
     c->add_flag("--force", a.force, "replace an existing --diff output");
 }

@@ -40,7 +40,7 @@ int run(LayoutKind to, const Args& a) {
         j["non_finite_texels"] = r.nonFinite;
         j["seconds"] = {
             {"read", r.secondsRead}, {"resample", r.secondsResample}, {"write", r.secondsWrite}};
-        std::cout << j.dump(2) << "\n";
+        std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
         return 0;
     }
     if (a.print.quiet) return 0;

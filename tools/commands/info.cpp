@@ -11,13 +11,14 @@ namespace envmap::cli {
 namespace {
 
 struct Args {
-    std::string path, from, convention, arrangement;
+    std::string path, from, convention, arrangement, maxMemory;
     bool json = false;
 };
 
 int run(const Args& a) {
+    const size_t budget = a.maxMemory.empty() ? 0 : parseByteSize(a.maxMemory, "--max-memory");
     const FileReport r =
-        describeFile(a.path, parseLayoutHints(a.from, a.convention, a.arrangement));
+        describeFile(a.path, parseLayoutHints(a.from, a.convention, a.arrangement), budget);
     std::cout << (a.json ? toJson(r) + "\n" : toText(r));
     return 0;
 }
@@ -33,6 +34,8 @@ void addInfo(CLI::App& app, Commands& commands) {
     c->add_option("--from-convention", a->convention,
                   "convention: " + joinNames(conventionNames()));
     c->add_option("--from-arrangement", a->arrangement, "cube arrangement");
+    c->add_option("--max-memory", a->maxMemory,
+                  "memory budget for the decoded image, e.g. 2G (default: half the RAM)");
     c->add_flag("--json", a->json, "JSON on stdout");
     commands.push_back({c, [a] { return run(*a); }});
 }

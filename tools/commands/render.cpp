@@ -34,7 +34,7 @@ int run(const Args& a, bool perspective) {
         j["size"] = {o.camera.width, o.camera.height};
         j["seconds"] = {
             {"read", r.secondsRead}, {"render", r.secondsRender}, {"write", r.secondsWrite}};
-        std::cout << j.dump(2) << "\n";
+        std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
         return 0;
     }
     if (a.print.quiet) return 0;

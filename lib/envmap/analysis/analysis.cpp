@@ -236,7 +236,7 @@ std::string toJson(const LayoutAnalysis& a) {
                            {"median", a.resolutionDeg.median},
                            {"equal_area_ideal", a.resolutionDeg.ideal},
                            {"worst_over_ideal", a.resolutionDeg.worstOverIdeal}};
-    return j.dump(2);
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string toText(const LayoutAnalysis& a) {

@@ -1,8 +1,8 @@
 #include <envmap/analysis/compare.h>
 #include <envmap/core/error.h>
 #include <envmap/core/flux.h>
-#include <envmap/io/image_io.h>
 #include <envmap/core/resample.h>
+#include <envmap/io/image_io.h>
 
 #include <algorithm>
 #include <cmath>
@@ -132,7 +132,7 @@ std::string toJson(const Comparison& c) {
              {"flux_b", ch.fluxB},
              {"flux_ratio", num(ch.fluxRatio)}});
     j["worst_relative_rmse"] = num(c.worstRelRmse());
-    return j.dump(2);
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string toText(const Comparison& c) {

@@ -26,7 +26,15 @@ std::string title(Quantity q, const LayoutSpec& s) {
 
 }  // namespace
 
-AnalyzeResult analyze(const AnalyzeOptions& o) {
+AnalyzeResult analyze(const AnalyzeOptions& given) {
+    AnalyzeOptions o = given;
+    if (!parseLayoutName(o.subject)) o.write = guardingInputs(o.write, {o.subject});
+    {
+        std::vector<std::string> outputs;
+        for (const std::string* p : {&o.heatmap, &o.heatmapSphere})
+            if (!p->empty()) outputs.push_back(*p);
+        checkOutputPaths(outputs, o.write);
+    }
     AnalyzeResult r;
     if (!o.reportDir.empty()) {
         ReportOptions ro;

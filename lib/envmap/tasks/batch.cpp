@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <system_error>
 #include <thread>
 
 namespace fs = std::filesystem;
@@ -99,10 +100,27 @@ int shardIndexFromEnvironment(int count) {
     return -1;
 }
 
+std::shared_ptr<InputFiles> batchInputs(const std::vector<BatchJob>& jobs,
+                                        const std::vector<std::string>& extra) {
+    auto inputs = std::make_shared<InputFiles>();
+    inputs->add(extra);
+    for (const BatchJob& j : jobs) inputs->add(j.input);
+    return inputs;
+}
+
 BatchResult runBatch(const std::vector<BatchJob>& all, const BatchOptions& o) {
     if (o.shardCount < 1 || o.shardIndex < 0 || o.shardIndex >= o.shardCount)
         throw Error(ErrorKind::Usage, "shard " + std::to_string(o.shardIndex) + "/" +
                                           std::to_string(o.shardCount) + ": K must be in 0..N-1");
+    const std::shared_ptr<const InputFiles> inputs = o.inputs ? o.inputs : batchInputs(all, {});
+    for (const BatchJob& j : all)
+        for (const std::string& out : j.outputs)
+            if (const std::string in = inputs->find(out); !in.empty())
+                throw Error(ErrorKind::Usage,
+                            "job " + std::to_string(j.manifestIndex) + ": output " + out +
+                                (in == out ? std::string(" is an input")
+                                           : " is the same file as the input " + in) +
+                                " of this run; envmap never overwrites its inputs");
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<const BatchJob*> jobs;
     for (const BatchJob& j : all)
@@ -159,7 +177,11 @@ BatchResult runBatch(const std::vector<BatchJob>& all, const BatchOptions& o) {
             const auto s0 = std::chrono::steady_clock::now();
             try {
                 ConvertOptions c = job.convert;
-                c.write.overwrite = true;  // the job owns its outputs; they are stale
+                // The job owns its outputs, which are stale; a file envmap did not make is in
+                // the way unless forced.
+                c.write.overwrite = true;
+                c.write.replaceOnlyOwnFiles = !o.force;
+                c.write.inputs = inputs;
                 c.write.temporaries = o.temporaries;
                 c.write.notice = [&](const std::string& n) {
                     std::lock_guard<std::mutex> lock(m);
@@ -190,8 +212,16 @@ BatchResult runBatch(const std::vector<BatchJob>& all, const BatchOptions& o) {
             freed.notify_all();
         }
     };
+    // The calling thread is a worker; a worker the system refuses to start (a process
+    // limit) leaves its jobs to the others.
     std::vector<std::thread> pool;
-    for (int w = 1; w < workers; ++w) pool.emplace_back(worker);
+    for (int w = 1; w < workers; ++w) {
+        try {
+            pool.emplace_back(worker);
+        } catch (const std::system_error&) {
+            break;
+        }
+    }
     worker();
     for (auto& t : pool) t.join();
 
@@ -223,7 +253,7 @@ std::string toJson(const BatchResult& r) {
         if (!jr.notices.empty()) e["notices"] = jr.notices;
         j["jobs"].push_back(e);
     }
-    return j.dump(2);
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace envmap

@@ -10,6 +10,7 @@
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,6 +38,8 @@ struct BatchOptions {
     bool dryRun = false;    // decide, but do not run
     bool failFast = false;  // start no job after one has failed
     int shardIndex = 0, shardCount = 1;
+    // The files of the run that no output may replace (batchInputs); null: the jobs' inputs.
+    std::shared_ptr<const InputFiles> inputs;
     // Where the jobs register their temporaries (temporary_files.h); null: nowhere.
     TemporaryFiles* temporaries = nullptr;
     // How a failed job's Error becomes JobResult::error (default: what()), so that a front
@@ -72,6 +75,13 @@ struct BatchResult {
     std::map<std::string, std::string> context;
 };
 
+// Every input of every job (all shards), and `extra` (the manifest, say).
+std::shared_ptr<InputFiles> batchInputs(const std::vector<BatchJob>& jobs,
+                                        const std::vector<std::string>& extra);
+
+// Throws Error(Usage) before any work when a job's output is an input of the run (another
+// job's input, say: job 0 a -> b and job 1 b -> a would destroy b). A job replaces an
+// existing output only if envmap made it (madeByEnvmap), unless `force`.
 BatchResult runBatch(const std::vector<BatchJob>& jobs, const BatchOptions& options);
 
 std::string toJson(const BatchResult& r);

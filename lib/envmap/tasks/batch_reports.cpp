@@ -137,7 +137,7 @@ std::string toJson(const MergedReport& m) {
                 {{"job", r.manifestIndex}, {"input", r.input}, {"error", r.error}});
         j["jobs"].push_back(e);
     }
-    return j.dump(2);
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string toText(const MergedReport& m) {

@@ -21,7 +21,10 @@ void writeDifference(const Comparison& c, const DifferenceOutput& d, int threads
 
 }  // namespace
 
-Comparison compareFiles(const CompareFilesOptions& o) {
+Comparison compareFiles(const CompareFilesOptions& given) {
+    CompareFilesOptions o = given;
+    o.difference.write = guardingInputs(o.difference.write, {o.a, o.b});
+    if (!o.difference.path.empty()) checkOutputPaths({o.difference.path}, o.difference.write);
     Detection da, db;
     const Image a = readLinear(o.a, o.hintsA, &da);
     const Image b = readLinear(o.b, o.hintsB, &db);
@@ -31,7 +34,10 @@ Comparison compareFiles(const CompareFilesOptions& o) {
     return c;
 }
 
-Comparison roundTripFile(const RoundTripOptions& o) {
+Comparison roundTripFile(const RoundTripOptions& given) {
+    RoundTripOptions o = given;
+    o.difference.write = guardingInputs(o.difference.write, {o.input});
+    if (!o.difference.path.empty()) checkOutputPaths({o.difference.path}, o.difference.write);
     Detection d;
     const Image img = readLinear(o.input, o.hints, &d);
     auto L = makeLayout(d.spec);

@@ -15,13 +15,15 @@ int matchingSize(const Layout& from, LayoutKind to) {
     return std::max(1, static_cast<int>(std::lround(k / centreTexelAngle(from))));
 }
 
-ConvertReport convertFile(const ConvertOptions& o) {
+ConvertReport convertFile(const ConvertOptions& given) {
+    ConvertOptions o = given;
+    o.write = guardingInputs(o.write, {o.input});
     ConvertReport rep;
     auto t0 = std::chrono::steady_clock::now();
     if (o.size < 0) throw Error(ErrorKind::Usage, "the output size must be positive");
 
     const auto outputs = outputFiles(o.output, o.to);
-    checkOutputPaths(outputs, o.input, o.write.overwrite);
+    checkOutputPaths(outputs, o.write);
 
     PreparedSource src = prepareSource(o);
     rep.secondsRead = detail::secondsSince(t0);
@@ -46,7 +48,7 @@ ConvertReport convertFile(const ConvertOptions& o) {
         ts.width = sized.width;
         ts.height = sized.height;
     }
-    checkImageBudget(ts.width, ts.height, src.image.channels, o.maxBytes);
+    checkImageBudget(ts.width, ts.height, src.image.channels, o.maxBytes, o.output);
     auto to = makeLayout(ts);
     rep.target = ts;
 

@@ -74,7 +74,7 @@ std::string toJson(const FileReport& r) {
     j["nan"] = nan;
     j["inf"] = inf;
     j["metadata"] = r.metadata;
-    return j.dump(2);
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string toText(const FileReport& r) {

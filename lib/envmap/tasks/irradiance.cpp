@@ -8,7 +8,9 @@
 
 namespace envmap {
 
-IrradianceReport irradianceFile(const IrradianceOptions& o) {
+IrradianceReport irradianceFile(const IrradianceOptions& given) {
+    IrradianceOptions o = given;
+    o.write = guardingInputs(o.write, {o.input});
     if (o.order < 1 || o.order > kMaxShOrder)
         throw Error(ErrorKind::Usage, "the order must be 1 to " + std::to_string(kMaxShOrder));
     LayoutSpec mapSpec = LayoutSpec::withSize(o.mapLayout.kind, o.mapSize, o.mapLayout.convention,
@@ -22,8 +24,8 @@ IrradianceReport irradianceFile(const IrradianceOptions& o) {
     std::vector<std::string> outputs;
     if (!o.output.empty()) outputs = outputFiles(o.output, mapSpec.kind);
     if (!o.json.empty()) outputs.push_back(o.json);
-    checkOutputPaths(outputs, o.input, o.write.overwrite);
-    if (!o.output.empty()) checkImageBudget(mapSpec.width, mapSpec.height, 3, o.maxBytes);
+    checkOutputPaths(outputs, o.write);
+    if (!o.output.empty()) checkImageBudget(mapSpec.width, mapSpec.height, 3, o.maxBytes, o.output);
 
     const PreparedSource src = prepareSource(o);
     IrradianceReport r;
@@ -35,6 +37,9 @@ IrradianceReport irradianceFile(const IrradianceOptions& o) {
     r.radiance = projectSH(src.image, *layout, o.order, o.threads);
     r.irradiance = irradianceSH(r.radiance);
 
+    // The map and the JSON are finished before either replaces what was there.
+    OutputGroup group;
+    o.write.group = &group;
     if (!o.output.empty()) {
         auto map = makeLayout(mapSpec);
         const int nc = static_cast<int>(r.irradiance.coefficients.size());
@@ -63,6 +68,7 @@ IrradianceReport irradianceFile(const IrradianceOptions& o) {
         WriteOptions wo = o.write;
         writeTextFile(o.json, toJson(r, o.input) + "\n", wo);
     }
+    group.commit();
     r.outputs = outputs;
     return r;
 }
@@ -90,7 +96,7 @@ std::string toJson(const IrradianceReport& r, const std::string& input) {
     j["channels"] = r.channels;
     j["radiance"] = r.radiance.coefficients;
     j["irradiance"] = r.irradiance.coefficients;
-    return j.dump(2);
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string toText(const IrradianceReport& r) {

@@ -8,14 +8,6 @@
 namespace fs = std::filesystem;
 namespace envmap {
 
-namespace {
-bool sameFile(const std::string& a, const std::string& b) {
-    std::error_code ec;
-    return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
-}
-
-}  // namespace
-
 Image readEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes,
                       Detection* det, FileInfo* info) {
     ReadOptions ro;
@@ -68,15 +60,16 @@ std::vector<std::string> outputFiles(const std::string& path, LayoutKind kind) {
     return {path};
 }
 
-void checkOutputPaths(const std::vector<std::string>& outputs, const std::string& input,
-                      bool overwrite) {
-    for (const auto& out : outputs) {
-        if (sameFile(out, input) || out == input)
-            throw Error(ErrorKind::Usage,
-                        out + ": is the input; envmap never overwrites its input");
-        if (!overwrite && fs::exists(out))
-            throw Error(ErrorKind::Output, out + ": exists", Remedy::Overwrite);
-    }
+WriteOptions guardingInputs(WriteOptions write, const std::vector<std::string>& inputs) {
+    auto all =
+        write.inputs ? std::make_shared<InputFiles>(*write.inputs) : std::make_shared<InputFiles>();
+    all->add(inputs);
+    write.inputs = std::move(all);
+    return write;
+}
+
+void checkOutputPaths(const std::vector<std::string>& outputs, const WriteOptions& write) {
+    for (const auto& out : outputs) checkOutput(out, write);
 }
 
 PixelType encodeOutputColour(Image& out, const std::string& path, const WriteOptions& wo,
@@ -114,14 +107,16 @@ PixelType encodeOutputColour(Image& out, const std::string& path, const WriteOpt
     return type;
 }
 
-void checkImageBudget(int width, int height, int channels, size_t maxBytes) {
+void checkImageBudget(int width, int height, int channels, size_t maxBytes,
+                      const std::string& path) {
     const double bytes = double(width) * height * channels * sizeof(float);
     const size_t budget = maxBytes ? maxBytes : defaultMemoryBudget();
     if (bytes > double(budget))
         throw Error(ErrorKind::Usage,
-                    "a " + std::to_string(width) + "x" + std::to_string(height) + " image needs " +
+                    path + ": a " + std::to_string(width) + "x" + std::to_string(height) +
+                        " image needs " +
                         std::to_string(static_cast<long long>(bytes / (1 << 20))) +
-                        " MiB, over the memory budget",
+                        " MiB, over the memory budget of " + std::to_string(budget >> 20) + " MiB",
                     Remedy::MemoryBudget);
 }
 

@@ -66,14 +66,18 @@ PreparedSource prepareSource(const FileOptions& options);
 // halves for a paraboloid {half} pattern, else `path` itself.
 std::vector<std::string> outputFiles(const std::string& path, LayoutKind kind);
 
-// Throws Error unless every output differs from the input and (without `overwrite`) does
-// not exist yet.
-void checkOutputPaths(const std::vector<std::string>& outputs, const std::string& input,
-                      bool overwrite);
+// `write` with `inputs` (files or {face} / {half} patterns) added to the files that no
+// output may replace (WriteOptions::inputs).
+WriteOptions guardingInputs(WriteOptions write, const std::vector<std::string>& inputs);
 
-// Throws Error(Usage, Remedy::MemoryBudget) when a width x height x channels float image
-// exceeds the budget (0: defaultMemoryBudget()).
-void checkImageBudget(int width, int height, int channels, size_t maxBytes);
+// checkOutput (image_io.h) for every output, before any work: throws Error when one
+// resolves to an input, is in the way without overwrite, or has no folder.
+void checkOutputPaths(const std::vector<std::string>& outputs, const WriteOptions& write);
+
+// Throws Error(Usage, Remedy::MemoryBudget), naming `path` (the output it is for), when a
+// width x height x channels float image exceeds the budget (0: defaultMemoryBudget()).
+void checkImageBudget(int width, int height, int channels, size_t maxBytes,
+                      const std::string& path);
 
 // Prepares a linear image for writing to `path`: the tone map (if any; on unpremultiplied
 // colour), then to `colourspaceOut` through OpenColorIO, or sRGB encoding for 8/16-bit

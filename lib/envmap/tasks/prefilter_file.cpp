@@ -8,7 +8,9 @@
 
 namespace envmap {
 
-PrefilterReport prefilterFile(const PrefilterFileOptions& o) {
+PrefilterReport prefilterFile(const PrefilterFileOptions& given) {
+    PrefilterFileOptions o = given;
+    o.write = guardingInputs(o.write, {o.input});
     PrefilterReport rep;
     if (o.size < 1) throw Error(ErrorKind::Usage, "the size must be positive");
     const bool texture = isTextureOutput(o.output);
@@ -31,12 +33,12 @@ PrefilterReport prefilterFile(const PrefilterFileOptions& o) {
         const std::string path = expandPattern(o.output, "level", std::to_string(k));
         if (!texture || k == 0)
             for (const std::string& f : outputFiles(path, level0.kind)) paths.push_back(f);
-        checkImageBudget(rep.levels[k].width, rep.levels[k].height, 4, o.maxBytes);
+        checkImageBudget(rep.levels[k].width, rep.levels[k].height, 4, o.maxBytes, path);
     }
     if (o.shOrder < 1 || o.shOrder > kMaxShOrder)
         throw Error(ErrorKind::Usage, "the SH order must be 1 to " + std::to_string(kMaxShOrder));
     if (!o.shJson.empty()) paths.push_back(o.shJson);
-    checkOutputPaths(paths, o.input, o.write.overwrite);
+    checkOutputPaths(paths, o.write);
 
     auto t0 = std::chrono::steady_clock::now();
     PreparedSource src = prepareSource(o);
@@ -84,33 +86,24 @@ PrefilterReport prefilterFile(const PrefilterFileOptions& o) {
         img.metadata["envmap:roughnessMapping"] = "linear: level / (levels - 1); alpha = r^2";
         img.metadata["Software"] = "envmap prefilter";
     }
-    // Each file is written atomically; if one fails, the files this call wrote before it
-    // are removed, so a failure never leaves part of a chain.
-    std::vector<std::string> written;
-    try {
-        if (!o.shJson.empty()) {
-            writeTextFile(o.shJson, shText, o.write);
-            written.push_back(o.shJson);
-        }
-        if (texture) {
-            // One file: the per-level attributes become the chain's (KTX2 key/value data).
-            chain[0].metadata.erase("envmap:level");
-            chain[0].metadata.erase("envmap:roughness");
-            chain[0].metadata["envmap:roughnessPerLevel"] = roughnessList;
-            rep.texelFormat = writeTextureOutput(chain, o, level0.kind);
-        }
-        for (int k = 0; k < n && !texture; ++k) {
-            Image& img = chain[k];
-            FileOptions fo = o;
-            fo.output = expandPattern(o.output, "level", std::to_string(k));
-            writeOutput(img, fo, src.info.type, src.integerFile(), o.toneMap, level0.kind);
-            for (const std::string& f : outputFiles(fo.output, level0.kind)) written.push_back(f);
-        }
-    } catch (...) {
-        std::error_code ec;
-        for (const std::string& f : written) std::filesystem::remove(f, ec);
-        throw;
+    // The chain is one output: every file is finished before any replaces what was there,
+    // so a failure (a full disk at the last level) leaves the previous chain whole.
+    OutputGroup group;
+    o.write.group = &group;
+    if (!o.shJson.empty()) writeTextFile(o.shJson, shText, o.write);
+    if (texture) {
+        // One file: the per-level attributes become the chain's (KTX2 key/value data).
+        chain[0].metadata.erase("envmap:level");
+        chain[0].metadata.erase("envmap:roughness");
+        chain[0].metadata["envmap:roughnessPerLevel"] = roughnessList;
+        rep.texelFormat = writeTextureOutput(chain, o, level0.kind);
     }
+    for (int k = 0; k < n && !texture; ++k) {
+        FileOptions fo = o;
+        fo.output = expandPattern(o.output, "level", std::to_string(k));
+        writeOutput(chain[k], fo, src.info.type, src.integerFile(), o.toneMap, level0.kind);
+    }
+    group.commit();
     rep.secondsWrite = detail::secondsSince(t2);
     rep.outputs = paths;
     return rep;

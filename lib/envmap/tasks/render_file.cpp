@@ -8,14 +8,17 @@ namespace envmap {
 
 using detail::secondsSince;
 
-RenderReport renderFile(const RenderOptions& o) {
+RenderReport renderFile(const RenderOptions& given) {
+    RenderOptions o = given;
+    o.write = guardingInputs(o.write, {o.input, o.mesh});
     RenderReport rep;
     o.camera.validate();
     if (o.settings.maxBounces < 1) throw Error(ErrorKind::Usage, "bounces must be at least 1");
-    checkOutputPaths({o.output}, o.input, o.write.overwrite);
-    checkImageBudget(o.camera.width, o.camera.height, 4, o.maxBytes);
+    checkOutputPaths({o.output}, o.write);
+    checkImageBudget(o.camera.width, o.camera.height, 4, o.maxBytes, o.output);
     // The scene first: a bad mesh fails before the environment is read.
-    const Scene scene = makePreviewScene(o.object, o.mesh, o.mirrorPlane);
+    const Scene scene = makePreviewScene(o.object, o.mesh, o.mirrorPlane,
+                                         o.maxBytes ? o.maxBytes : defaultMemoryBudget());
 
     auto t0 = std::chrono::steady_clock::now();
     const PreparedSource src = prepareSource(o);

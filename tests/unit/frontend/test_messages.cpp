@@ -36,18 +36,21 @@ TEST(Messages, LibraryErrorsCarryTheirRemedy) {
     const std::string out = (dir / "exists.exr").string();
     std::ofstream(out) << "x";
     try {
-        checkOutputPaths({out}, "in.exr", false);
+        checkOutputPaths({out}, guardingInputs({}, {"in.exr"}));
         FAIL() << "no error for an existing output";
     } catch (const Error& e) {
         EXPECT_EQ(e.remedy(), Remedy::Overwrite);
         EXPECT_EQ(describe(e), out + ": exists (use --force to replace it)");
     }
     try {
-        checkImageBudget(1 << 16, 1 << 15, 4, size_t(1) << 20);
+        checkImageBudget(1 << 16, 1 << 15, 4, size_t(1) << 20, "big.exr");
         FAIL() << "no error for a 64k x 32k image in 1 MiB";
     } catch (const Error& e) {
         EXPECT_EQ(e.remedy(), Remedy::MemoryBudget);
         EXPECT_EQ(e.kind(), ErrorKind::Usage);
+        EXPECT_EQ(std::string(e.what()).rfind("big.exr: a 65536x32768 image needs 32768 MiB", 0),
+                  0u)
+            << e.what();
     }
     std::filesystem::remove_all(dir);
 }
