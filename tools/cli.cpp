@@ -25,13 +25,20 @@ void installSignalCleanup() {
     struct sigaction sa {};
     sa.sa_handler = removeTemporariesAndDie;
     sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+    // Every signal whose default action ends the process and that a terminal, a scheduler
+    // or a closed pipe sends; SIGKILL cannot be caught (removeStaleTemporaries).
+    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGXCPU, SIGUSR1, SIGUSR2})
+        sigaction(sig, &sa, nullptr);
+    // Over RLIMIT_FSIZE a write fails with EFBIG, which the write path reports like a full
+    // disk, instead of the signal ending the process.
+    ::signal(SIGXFSZ, SIG_IGN);
 }
 
 void attach(WriteOptions& write) {
     write.temporaries = &temporaries();
-    write.notice = [](const std::string& n) { std::fprintf(stderr, "envmap: %s\n", n.c_str()); };
+    write.notice = [](const std::string& n) {
+        std::fprintf(stderr, "envmap: %s\n", printableLine(n).c_str());
+    };
 }
 
 int exitCode(ErrorKind kind) {
@@ -72,7 +79,8 @@ void addFileOptions(CLI::App* c, FileArgs& a, const FileOptionsHelp& h) {
         "area (default: the exact box over each texel, constants kept at rims), exact (the "
         "same box, flux kept at rims), fast (mip-map, about 2x faster at 1:1), gaussian, "
         "bilinear, nearest");
-    c->add_option("--threads", a.threads, "worker threads (default: all cores)");
+    c->add_option("--threads", a.threads, "worker threads (default: all cores)")
+        ->check(CLI::Range(0, kMaxThreads));
     c->add_option("--format", a.format,
                   "output pixel type: auto, half, float, uint8, uint16; for .ktx2 / .dds: "
                   "auto, rgba16f (half), rgba32f (float), b10g11r11, e5b9g9r9");

@@ -5,6 +5,7 @@
 // the options into the library's terms, calls one library function and prints.
 #pragma once
 
+#include <envmap/core/parallel.h>
 #include <envmap/frontend/convert_args.h>
 #include <envmap/io/image_io.h>
 #include <envmap/io/temporary_files.h>

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
         std::cerr << "envmap: out of memory (lower --size or raise --max-memory)\n";
         return 1;
     } catch (const std::exception& e) {
-        std::cerr << "envmap: " << e.what() << "\n";
+        std::cerr << "envmap: " << printableLine(e.what()) << "\n";
         return 1;
     }
     return 2;

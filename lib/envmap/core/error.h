@@ -5,6 +5,7 @@
 // remedies to its own flags (tools/, frontend/messages.h).
 #pragma once
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -26,10 +27,36 @@ enum class Remedy {
     OcioConfig,    // a colour space was named but no OpenColorIO config is known
 };
 
+// A message as one printable line: control bytes (a file's attribute names and values
+// can hold terminal escapes) become \xHH, and more than 1000 bytes are cut.
+inline std::string printableLine(const std::string& text) {
+    constexpr size_t kMaxBytes = 1000;
+    std::string out;
+    out.reserve(std::min(text.size(), kMaxBytes) + 8);
+    for (const char ch : text) {
+        if (out.size() >= kMaxBytes) {
+            out += "...";
+            break;
+        }
+        const auto c = static_cast<unsigned char>(ch);
+        if (c >= 0x20 && c != 0x7f) {
+            out += ch;
+        } else if (c == '\n' || c == '\r' || c == '\t') {
+            out += ' ';
+        } else {
+            static const char hex[] = "0123456789abcdef";
+            out += "\\x";
+            out += hex[c >> 4];
+            out += hex[c & 15];
+        }
+    }
+    return out;
+}
+
 class Error : public std::runtime_error {
   public:
     Error(ErrorKind kind, const std::string& what, Remedy remedy = Remedy::None)
-        : std::runtime_error(what), kind_(kind), remedy_(remedy) {}
+        : std::runtime_error(printableLine(what)), kind_(kind), remedy_(remedy) {}
     ErrorKind kind() const { return kind_; }
     Remedy remedy() const { return remedy_; }
 

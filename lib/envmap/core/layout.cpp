@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 namespace envmap {
 namespace {
@@ -119,6 +120,20 @@ void cubeCells(CubeArrangement a, int* cx, int* cy) {
 }  // namespace
 
 LayoutSpec LayoutSpec::withSize(LayoutKind kind, int size, Convention c, CubeArrangement a) {
+    // 2^20 texels a side: 16x a 16K lat-long's width, and products of sides within int64.
+    constexpr long long kMaxSide = 1 << 20;
+    long long cellsX = 1, cellsY = 1;
+    if (kind == LayoutKind::LatLong || kind == LayoutKind::Paraboloid) cellsX = 2;
+    if (kind == LayoutKind::Cube) {
+        int cx, cy;
+        cubeCells(a, &cx, &cy);
+        cellsX = cx, cellsY = cy;
+    }
+    if (size < 0 || cellsX * size > kMaxSide || cellsY * size > kMaxSide)
+        throw Error(ErrorKind::Usage, "size " + std::to_string(size) + ": a side of " +
+                                          std::to_string(std::max(cellsX, cellsY) * size) +
+                                          " texels; envmap makes images of 0 to " +
+                                          std::to_string(kMaxSide) + " texels a side");
     LayoutSpec s;
     s.kind = kind;
     s.convention = c;

@@ -1,15 +1,22 @@
+#include <envmap/core/error.h>
 #include <envmap/core/parallel.h>
 
 #include <algorithm>
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
 namespace envmap {
 
 int resolveThreads(int requested) {
+    if (requested < 0 || requested > kMaxThreads)
+        throw Error(ErrorKind::Usage, std::to_string(requested) +
+                                          " worker threads: give 0 (all cores) up to " +
+                                          std::to_string(kMaxThreads));
     if (requested > 0) return requested;
     return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
@@ -32,13 +39,20 @@ void parallelFor(int count, int threads, const std::function<void(int)>& body) {
             }
         }
     };
-    if (threads == 1) {
-        worker();
-    } else {
-        std::vector<std::thread> pool;
-        for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-        for (auto& t : pool) t.join();
+    // The calling thread is one of the workers. A thread the system refuses to create
+    // (RLIMIT_NPROC, memory for its stack) only means fewer workers: items are claimed
+    // dynamically, so those already running, and the caller, take its share.
+    std::vector<std::thread> pool;
+    pool.reserve(static_cast<size_t>(threads) - 1);
+    for (int t = 1; t < threads; ++t) {
+        try {
+            pool.emplace_back(worker);
+        } catch (const std::system_error&) {
+            break;
+        }
     }
+    worker();
+    for (auto& t : pool) t.join();
     if (error) std::rethrow_exception(error);
 }
 

@@ -6,11 +6,17 @@
 
 namespace envmap {
 
-// Threads to use for `requested` (0 = all hardware threads).
+// The most worker threads one call may ask for: far above any machine's cores, far below
+// what exhausts a process's thread or stack budget.
+constexpr int kMaxThreads = 1024;
+
+// Threads to use for `requested` (0 = all hardware threads). Throws Error(Usage) outside
+// [0, kMaxThreads].
 int resolveThreads(int requested);
 
 // Calls body(item) for item in [0, count) on `threads` threads, dynamically scheduled.
-// The first exception thrown by a body is rethrown after all threads stop.
+// The first exception thrown by a body is rethrown after all threads stop. The caller is
+// one of the threads; when the system refuses to start one, the others do its share.
 void parallelFor(int count, int threads, const std::function<void(int)>& body);
 
 }  // namespace envmap

@@ -1,3 +1,4 @@
+#include <envmap/core/parallel.h>
 #include <envmap/core/solid_angle.h>
 
 #include <algorithm>
@@ -147,15 +148,10 @@ void SymmetricTexelCache::fill() const {
         table_.assign(static_cast<size_t>(half_) * half_, 0.0);
         // Fill the canonical octant (a <= b) in parallel over rows; each entry is written
         // by exactly one thread, so the table is the same for any thread count.
-        const unsigned nt = std::max(1u, std::thread::hardware_concurrency());
-        std::vector<std::thread> pool;
-        for (unsigned t = 0; t < nt; ++t)
-            pool.emplace_back([this, t, nt] {
-                for (int aa = static_cast<int>(t); aa < half_; aa += static_cast<int>(nt))
-                    for (int bb = aa; bb < half_; ++bb)
-                        table_[static_cast<size_t>(aa) * half_ + bb] = compute_(aa, bb);
-            });
-        for (auto& th : pool) th.join();
+        parallelFor(half_, 0, [this](int aa) {
+            for (int bb = aa; bb < half_; ++bb)
+                table_[static_cast<size_t>(aa) * half_ + bb] = compute_(aa, bb);
+        });
     });
 }
 

@@ -1,7 +1,9 @@
 #include <envmap/core/error.h>
 #include <envmap/frontend/convert_args.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <sstream>
 
 namespace envmap {
@@ -78,6 +80,9 @@ size_t parseByteSize(const std::string& s, const std::string& option) {
     else if (!unit.empty() && unit != "M" && unit != "MiB" && unit != "m")
         throw Error(ErrorKind::Usage, option + ": unknown unit '" + unit + "' (use M or G)");
     if (!(v > 0)) throw Error(ErrorKind::Usage, option + " must be positive");
+    // 2^60 bytes (an exbibyte): more than any machine holds, and within size_t.
+    if (!(v * mul < 1152921504606846976.0))
+        throw Error(ErrorKind::Usage, option + ": '" + s + "' is more memory than any machine has");
     return static_cast<size_t>(v * mul);
 }
 
@@ -131,6 +136,17 @@ void toFileOptions(const FileArgs& a, FileOptions* f, const std::string& p) {
                                               " is a texel format, for .ktx2 / .dds outputs only");
         o.write.type =
             parseOrThrow<PixelType>(p + "format", a.format, parsePixelType, pixelTypeNames());
+    }
+    if (!a.compression.empty()) {
+        // OpenEXR's compressions as OpenImageIO names them, with an optional ":level".
+        static const char* known[] = {"none",  "rle", "zips", "zip",  "piz",
+                                      "pxr24", "b44", "b44a", "dwaa", "dwab"};
+        const std::string name = a.compression.substr(0, a.compression.find(':'));
+        if (std::find(std::begin(known), std::end(known), name) == std::end(known))
+            throw Error(ErrorKind::Usage,
+                        p + "compression '" + a.compression +
+                            "' is unknown (one of: none, rle, zips, zip, piz, pxr24, b44, b44a, "
+                            "dwaa, dwab)");
     }
     o.write.compression = a.compression;
     o.write.overwrite = a.force;

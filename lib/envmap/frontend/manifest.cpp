@@ -1,6 +1,7 @@
 // Batch manifests: JSON -> validated BatchJobs (schema in docs/batch.md).
 #include <envmap/core/error.h>
 #include <envmap/core/hash.h>
+#include <envmap/core/parallel.h>
 #include <envmap/frontend/convert_args.h>
 #include <envmap/frontend/manifest.h>
 #include <envmap/io/image_io.h>
@@ -78,6 +79,12 @@ const char* kindName(Kind k) {
     return "?";
 }
 
+// A value as the one-line error shows it: at most 60 characters of its JSON.
+std::string brief(const json& v) {
+    std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);
+    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+}
+
 // Field values as the text/number form ConvertArgs holds; checks the JSON type.
 void checkField(const Where& w, const std::string& key, const json& v) {
     const auto& fields = jobFields();
@@ -109,7 +116,7 @@ void checkField(const Where& w, const std::string& key, const json& v) {
             ok = v.is_string() || v.is_number();
             break;
     }
-    if (!ok) w.fail(key, "must be " + std::string(kindName(it->second)) + ", got " + v.dump());
+    if (!ok) w.fail(key, "must be " + std::string(kindName(it->second)) + ", got " + brief(v));
 }
 
 ConvertArgs toArgs(const json& j) {
@@ -244,15 +251,93 @@ size_t estimateBytes(const std::string& input, const ConvertOptions& o) {
 
 }  // namespace
 
-std::vector<BatchJob> loadManifest(const std::string& path) {
-    std::ifstream f(path);
+namespace {
+
+// Limits on what a manifest may be: far above any real one, far below what costs memory or
+// stack (a value nested 100,000 deep crashed the serialiser of an error message).
+constexpr size_t kMaxManifestBytes = size_t(64) << 20;
+constexpr int kMaxManifestDepth = 32;
+
+std::string readManifestText(const std::string& path) {
+    std::error_code ec;
+    const auto st = fs::status(path, ec);
+    if (ec || !fs::exists(st)) throw Error(ErrorKind::Input, path + ": no such file");
+    if (!fs::is_regular_file(st)) throw Error(ErrorKind::Input, path + ": not a regular file");
+    const auto size = fs::file_size(path, ec);
+    if (!ec && size > kMaxManifestBytes)
+        throw Error(ErrorKind::Usage, path + ": " + std::to_string(size >> 20) +
+                                          " MiB; a manifest may hold at most " +
+                                          std::to_string(kMaxManifestBytes >> 20) + " MiB");
+    std::ifstream f(path, std::ios::binary);
     if (!f) throw Error(ErrorKind::Input, path + ": cannot open the manifest");
+    std::ostringstream text;
+    text << f.rdbuf();
+    return text.str();
+}
+
+// The deepest nesting of arrays and objects, outside strings; stops counting past the limit.
+int nestingDepth(const std::string& text) {
+    int depth = 0, deepest = 0;
+    bool inString = false;
+    for (size_t k = 0; k < text.size() && deepest <= kMaxManifestDepth; ++k) {
+        const char c = text[k];
+        if (inString) {
+            if (c == '\\')
+                ++k;
+            else if (c == '"')
+                inString = false;
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '[' || c == '{') {
+            deepest = std::max(deepest, ++depth);
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    return deepest;
+}
+
+// Parses the manifest; a key given twice in one object (JSON keeps the last, silently) is
+// an error.
+json parseManifest(const std::string& path) {
+    const std::string text = readManifestText(path);
+    if (nestingDepth(text) > kMaxManifestDepth)
+        throw Error(ErrorKind::Usage, path + ": nested more than " +
+                                          std::to_string(kMaxManifestDepth) +
+                                          " levels deep; a manifest needs 4");
+    std::vector<std::set<std::string>> keys;
+    std::string duplicate;
+    const json::parser_callback_t noteKeys = [&](int, json::parse_event_t event, json& parsed) {
+        if (event == json::parse_event_t::object_start) {
+            keys.emplace_back();
+        } else if (event == json::parse_event_t::object_end) {
+            if (!keys.empty()) keys.pop_back();
+        } else if (event == json::parse_event_t::key && !keys.empty() && duplicate.empty()) {
+            const std::string k = parsed.get<std::string>();
+            if (!keys.back().insert(k).second) duplicate = k;
+        }
+        return true;
+    };
     json m;
     try {
-        m = json::parse(f);
-    } catch (const json::parse_error& e) {
-        throw Error(ErrorKind::Usage, path + ": not valid JSON: " + e.what());
+        m = json::parse(text, noteKeys);
+    } catch (const json::exception& e) {
+        // parse_error, and out_of_range for a number no double holds (1e309).
+        std::string why = e.what();
+        for (char& c : why)
+            if (static_cast<unsigned char>(c) < 0x20) c = ' ';
+        throw Error(ErrorKind::Usage, path + ": not valid JSON: " + why.substr(0, 200));
     }
+    if (!duplicate.empty())
+        throw Error(ErrorKind::Usage, path + ": the key \"" + duplicate.substr(0, 60) +
+                                          "\" is given twice in one object");
+    return m;
+}
+
+}  // namespace
+
+std::vector<BatchJob> loadManifest(const std::string& path) {
+    json m = parseManifest(path);
     if (!m.is_object()) throw Error(ErrorKind::Usage, path + ": the manifest must be an object");
     for (const auto& [k, v] : m.items())
         if (k != "defaults" && k != "jobs")
@@ -277,6 +362,14 @@ std::vector<BatchJob> loadManifest(const std::string& path) {
         }
         for (const char* req : {"input", "output", "to"})
             if (!merged.contains(req)) w.fail(req, "missing");
+        for (const char* named : {"input", "output"})
+            if (merged[named].get<std::string>().empty()) w.fail(named, "is empty");
+        if (merged.contains("threads")) {
+            const long long t = merged["threads"].get<long long>();
+            if (t < 0 || t > kMaxThreads)
+                w.fail("threads", std::to_string(t) + ": give 0 (all cores) up to " +
+                                      std::to_string(kMaxThreads));
+        }
         const std::string toName = merged["to"].get<std::string>();
         auto to = parseLayoutName(toName);
         if (!to)
@@ -315,7 +408,8 @@ std::vector<BatchJob> loadManifest(const std::string& path) {
             identity.erase("threads");     // the output is bit-identical for any count
             identity.erase("max-memory");  // a budget, not a result
             identity["input"] = fs::absolute(input).lexically_normal().string();
-            job.optionsHash = hex(fnv1a("envmap-batch-1 " + identity.dump()));
+            job.optionsHash = hex(fnv1a(
+                "envmap-batch-1 " + identity.dump(-1, ' ', false, json::error_handler_t::replace)));
             job.convert.metadata["envmap:batch_options_hash"] = job.optionsHash;
             job.estimatedBytes = estimateBytes(input, job.convert);
             jobs.push_back(std::move(job));

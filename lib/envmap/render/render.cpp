@@ -28,7 +28,7 @@ std::vector<std::string> objectNames() {
 }
 
 Scene makePreviewScene(ObjectKind object, const std::string& meshPath,
-                       const std::optional<std::array<double, 4>>& plane) {
+                       const std::optional<std::array<double, 4>>& plane, size_t maxBytes) {
     Scene s;
     switch (object) {
         case ObjectKind::None:
@@ -45,7 +45,7 @@ Scene makePreviewScene(ObjectKind object, const std::string& meshPath,
         case ObjectKind::Mesh: {
             if (meshPath.empty())
                 throw Error(ErrorKind::Usage, "a mesh object needs a mesh file (OBJ)");
-            TriangleMesh m = readObj(meshPath);
+            TriangleMesh m = readObj(meshPath, maxBytes);
             fitMesh(m);
             s.shapes.push_back(makeMesh(std::move(m)));
             break;

@@ -41,7 +41,9 @@ std::vector<std::string> objectNames();
 // The scene of `envmap render`: the object at the origin (unit sphere; torus of radii 1 and
 // 0.4 about +Y; cube of half side 0.8; a mesh fitted into the unit sphere), and the mirror
 // plane a x + b y + c z + d = 0 when given.
+// `maxBytes` bounds the mesh file's reading (readObj).
 Scene makePreviewScene(ObjectKind object, const std::string& meshPath,
-                       const std::optional<std::array<double, 4>>& mirrorPlane);
+                       const std::optional<std::array<double, 4>>& mirrorPlane,
+                       size_t maxBytes = size_t(4) << 30);
 
 }  // namespace envmap

@@ -6,6 +6,7 @@
 
 #include <envmap/core/vec.h>
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -44,8 +45,11 @@ struct TriangleMesh {
 };
 // Reads a Wavefront OBJ (through tinyobjloader; polygons are triangulated). Vertex normals
 // come from the file when every face has them, else they are the area-weighted mean of the
-// faces around each vertex (smooth shading). Throws Error(Input) naming the file.
-TriangleMesh readObj(const std::string& path);
+// faces around each vertex (smooth shading). Only a regular file is read, within
+// `maxBytes` (about 10 bytes per byte of text), every number checked (finite, indices in
+// range) and at most 4096 corners per face; `mtllib` is ignored. Throws Error(Input) naming
+// the file and the line.
+TriangleMesh readObj(const std::string& path, size_t maxBytes = size_t(4) << 30);
 // Moves and scales the mesh so that its bounding box is centred on the origin and its
 // farthest vertex is at distance `radius` (the unit sphere's framing for a default camera).
 void fitMesh(TriangleMesh& mesh, double radius = 1.0);
