@@ -1,6 +1,8 @@
 #include "cli_support.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,12 +22,15 @@ std::string quote(const std::string& s) {
 }
 
 CliRun run(const std::string& args) {
+    return runCommand(std::string(ENVMAP_EXE) + " " + args);
+}
+
+CliRun runCommand(const std::string& command) {
     static int n = 0;
     const fs::path errFile =
         fs::temp_directory_path() /
         ("envmap-cli-err-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    const std::string cmd =
-        std::string(ENVMAP_EXE) + " " + args + " 2>" + quote(errFile.string()) + " </dev/null";
+    const std::string cmd = command + " 2>" + quote(errFile.string()) + " </dev/null";
     CliRun r;
     auto t0 = std::chrono::steady_clock::now();
     FILE* p = popen(cmd.c_str(), "r");
@@ -61,6 +66,34 @@ std::vector<std::string> WorkDir::files() const {
     std::vector<std::string> v;
     for (auto& e : fs::directory_iterator(path)) v.push_back(e.path().filename().string());
     return v;
+}
+
+std::string bytesOf(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+int spawnEnvmap(const std::vector<std::string>& args) {
+    std::vector<char*> argv;
+    std::string exe = ENVMAP_EXE;
+    argv.push_back(exe.data());
+    std::vector<std::string> copy = args;
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    pid_t pid = -1;
+    if (posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ) != 0) pid = -1;
+    posix_spawn_file_actions_destroy(&fa);
+    return pid;
+}
+
+int waitExit(int pid) {
+    int st = 0;
+    if (waitpid(pid, &st, 0) != pid) return -1;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
 std::string sample(const std::string& n) {

@@ -29,7 +29,16 @@ inline double timeBound(double seconds) {
 std::string quote(const std::string& s);
 // Runs `envmap ARGS` with no standard input, capturing stdout and stderr.
 CliRun run(const std::string& args);
+// Runs a shell command line (envmap under another program: setpriv, prlimit) likewise.
+CliRun runCommand(const std::string& command);
 std::string sample(const std::string& name);  // a file in sample_maps/
+
+// The bytes of a file ("" when it cannot be read).
+std::string bytesOf(const std::string& path);
+// Starts `envmap ARGS` with stdout and stderr to /dev/null; returns its PID (-1 on failure).
+int spawnEnvmap(const std::vector<std::string>& args);
+// Waits for a spawned run; its exit status, or -1 when a signal ended it.
+int waitExit(int pid);
 
 struct WorkDir {
     std::filesystem::path path;

@@ -74,11 +74,6 @@ void expectEveryConversionClean(const std::string& input, const WorkDir& w,
     }
 }
 
-std::string bytesOf(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
-
 // OpenImageIO 2.4's PNG reader leaks a std::string when libpng fails inside png_read_info
 // (PNGInput::PngReadCallback -> ImageInput::geterror; a third-party leak, seen with LSan's
 // full stacks). The hostile-input runs feed it truncated PNGs on purpose, so leak checking
@@ -187,25 +182,6 @@ TEST(Hostile, TruncatedAndCorruptedMapsFailCleanly) {
     }
 }
 
-namespace {
-pid_t spawnEnvmap(const std::vector<std::string>& args) {
-    std::vector<char*> argv;
-    std::string exe = ENVMAP_EXE;
-    argv.push_back(exe.data());
-    std::vector<std::string> copy = args;
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-    pid_t pid = -1;
-    posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    return pid;
-}
-}  // namespace
-
 // Starts a 4096x2048 float zip EXR write (long enough to be caught in the act) and returns
 // its PID once a temporary with data in it exists; -1 if the write finished first.
 pid_t startAndCatchWriting(const WorkDir& w, const std::vector<std::string>& extra = {}) {
@@ -230,7 +206,7 @@ pid_t startAndCatchWriting(const WorkDir& w, const std::vector<std::string>& ext
 }
 
 TEST(Hostile, SignalDuringWriteLeavesNoPartialFile) {
-    for (int sig : {SIGTERM, SIGINT}) {
+    for (int sig : {SIGTERM, SIGINT, SIGHUP}) {
         WorkDir w;
         const pid_t pid = startAndCatchWriting(w);
         ASSERT_GT(pid, 0) << "the write finished before it could be interrupted";
@@ -321,5 +297,190 @@ TEST(Hostile, OutputIntoAFileOrMissingFolderFails) {
         CliRun r = run("to-cube " + sample("sky_latlong.exr") + " " + out + " --size 8");
         EXPECT_EQ(r.code, 1) << r.err;
         EXPECT_NE(r.err.find(out), std::string::npos) << r.err;
+    }
+}
+
+namespace {
+
+std::string turn3(const std::string& name) {
+    return test::sharedPath("bad-input/turn3/" + name);
+}
+
+// Exit 1 or 2, one printable "envmap: " line no longer than 1000 bytes naming `names`, no
+// crash, within `seconds`.
+void expectBoundedError(const CliRun& r, const std::string& names, const std::string& what,
+                        double seconds = 5.0) {
+    ASSERT_FALSE(r.signalled) << what << " crashed: " << r.err.substr(0, 300);
+    EXPECT_TRUE(r.code == 1 || r.code == 2) << what << ": exit " << r.code;
+    EXPECT_EQ(r.err.rfind("envmap: ", 0), 0u) << what << ": " << r.err.substr(0, 300);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what;
+    EXPECT_LT(r.err.size(), 1100u) << what;
+    for (unsigned char c : r.err.substr(0, r.err.size() - 1))
+        EXPECT_TRUE(c >= 0x20 && c != 0x7f)
+            << what << ": control byte " << int(c) << " in " << r.err.substr(0, 300);
+    EXPECT_NE(r.err.find(names), std::string::npos) << what << ": " << r.err.substr(0, 300);
+    EXPECT_LT(r.seconds, timeBound(seconds)) << what;
+}
+
+}  // namespace
+
+TEST(Hostile, ManifestsThatCrashedOrMisledAreRefusedWithOneLine) {
+    REQUIRE_SHARED();
+    WorkDir w;
+    const std::string in = sample("sky_latlong.exr");
+    // Nested 100,000 deep: the error serialised the value recursively (SIGSEGV).
+    expectBoundedError(run("batch " + turn3("deep-nesting-segv.json")), "nested more than",
+                       "deep nesting");
+    // 100,000 threads: std::terminate when thread creation failed.
+    expectBoundedError(run("batch " + turn3("threads-100000-abort.json")), "threads",
+                       "100000 threads");
+    auto manifest = [&](const std::string& name, const std::string& text) {
+        std::ofstream(w / name) << text;
+        return w / name;
+    };
+    const std::string job =
+        R"({"input": ")" + in + R"(", "output": ")" + w / "o.exr" + R"(", "to": "latlong"})";
+    const std::string dup = manifest("dup.json", R"({"jobs": [)" + job + R"(], "jobs": []})");
+    expectBoundedError(run("batch " + dup), "\"jobs\" is given twice", "duplicate key");
+    const std::string empty = manifest(
+        "empty.json", R"({"jobs": [{"input": ")" + in + R"(", "output": "", "to": "latlong"}]})");
+    expectBoundedError(run("batch " + empty), "job 0: output: is empty", "empty output");
+    const std::string huge = manifest(
+        "huge.json", R"({"jobs": [{"input": ")" + in + R"(", "output": "x.exr", "to": "latlong",
+                         "exposure": 1e309}]})");
+    expectBoundedError(run("batch " + huge), huge, "exposure 1e309");
+    const std::string wide =
+        manifest("wide.json", R"({"jobs": [{"input": ")" + in +
+                                  R"(", "output": "x.exr", "to": "latlong", "size": [)" +
+                                  std::string(20000, '[') + std::string(20000, ']') + "]}]}");
+    expectBoundedError(run("batch " + wide), wide, "50k-deep value");
+    EXPECT_FALSE(fs::exists(w / "o.exr"));
+    EXPECT_FALSE(fs::exists(w / "x.exr"));
+}
+
+TEST(Hostile, ThreadRequestsAreBoundedAndRefusedThreadsDegradeGracefully) {
+    WorkDir w;
+    const std::string in = sample("sky_latlong.exr");
+    expectBoundedError(run("to-cube " + in + " " + w / "o.exr --size 16 --threads 100000"),
+                       "--threads", "--threads 100000");
+    // Under a process limit (ulimit -u) thread creation fails: std::terminate before, now
+    // fewer workers or, where a codec's pool cannot start, a one-line error. The limit binds
+    // only an unprivileged user, so the run is as nobody, in a folder it may write.
+    if (::geteuid() != 0) GTEST_SKIP() << "needs root to run as nobody";
+    fs::permissions(w.path, fs::perms::all);
+    const std::string map = w / "map.exr";
+    fs::copy_file(in, map);
+    fs::permissions(map, fs::perms::all);
+    for (const char* nproc : {"8", "64"}) {
+        const CliRun r =
+            runCommand("setpriv --reuid=nobody --regid=nogroup --clear-groups prlimit --nproc=" +
+                       std::string(nproc) + " " + ENVMAP_EXE + " to-cube " + map + " " +
+                       w / "o.exr" + " --size 64 --threads 1024 --force");
+        ASSERT_FALSE(r.signalled) << nproc << ": " << r.err;
+        if (r.code != 0) expectBoundedError(r, map, std::string("--nproc=") + nproc);
+    }
+}
+
+TEST(Hostile, MeshesCannotHangReadForeverOrBeQuadratic) {
+    REQUIRE_SHARED();
+    WorkDir w;
+    const std::string map = sample("sky_latlong.exr");
+    auto render = [&](const std::string& mesh, const std::string& extra = "") {
+        return run("render " + map + " " + w / "r.exr --size 16 --object mesh --mesh " + mesh +
+                   " " + extra);
+    };
+    // mtllib naming a FIFO (blocked for ever), /dev/urandom (read for ever), /dev/zero.
+    fs::copy_file(turn3("obj-mtllib-fifo.obj"), w / "fifo.obj");
+    ASSERT_EQ(::mkfifo((w / "fifo.mtl").c_str(), 0644), 0);
+    fs::copy_file(turn3("obj-mtllib-urandom.obj"), w / "urandom.obj");
+    for (const std::string& mesh : {w / "fifo.obj", w / "urandom.obj"}) {
+        const CliRun r = render(mesh, "--force");
+        EXPECT_EQ(r.code, 0) << mesh << ": " << r.err;
+        EXPECT_LT(r.seconds, timeBound(10.0)) << mesh;
+    }
+    // The mesh itself a FIFO or a device.
+    fs::remove(w / "r.exr");
+    expectBoundedError(render(w / "fifo.mtl"), "not a regular file", "a FIFO as the mesh");
+    expectBoundedError(render("/dev/zero"), "not a regular file", "/dev/zero as the mesh");
+    // One face of 100,000 corners: triangulation is quadratic (67 s before).
+    expectBoundedError(render(turn3("obj-polygon-100k.obj")), "more than 4096 corners",
+                       "100k corners");
+    // Numbers tinyobjloader read as other values.
+    const std::pair<const char*, const char*> bad[] = {
+        {"v nan nan nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "line 1: 'nan' is not a finite number"},
+        {"v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n", "line 2: 'inf' is not a finite number"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 100000000000000000000\n",
+         "line 4: '100000000000000000000' is not a vertex index"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "refers to a vertex that the file does not"},
+        {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n", "line 4: vertex index -4 refers to no vertex"},
+    };
+    for (const auto& [text, says] : bad) {
+        std::ofstream(w / "bad.obj") << text;
+        expectBoundedError(render(w / "bad.obj"), says, text);
+    }
+    // A mesh over the budget is refused before it is parsed.
+    {
+        std::ofstream f(w / "big.obj");
+        for (int k = 0; k < 40000; ++k) f << "v " << k << " 0 1\n";
+        f << "f 1 2 3\n";
+    }
+    expectBoundedError(render(w / "big.obj", "--max-memory 4M"), "over the budget", "budget");
+    EXPECT_FALSE(fs::exists(w / "r.exr"));
+}
+
+TEST(Hostile, TruncatedFilesThatDecodersFillAreRefused) {
+    REQUIRE_SHARED();
+    WorkDir w;
+    for (const char* name : {"jpg-trunc-53139.jpg", "tif-real-half.tif"}) {
+        expectBoundedError(run("info " + turn3(name)), "corrupt or truncated", name);
+        expectBoundedError(run("to-cube " + turn3(name) + " " + w / "o.exr --size 8"),
+                           "corrupt or truncated", name);
+    }
+    EXPECT_TRUE(w.files().empty());
+}
+
+TEST(Hostile, TheMemoryBudgetIsCheckedBeforeAnyDecode) {
+    REQUIRE_SHARED();
+    WorkDir w;
+    // 1.5 MB that decodes to 1.5 GB: refused after 10.8 s before, by the header now.
+    const std::string bomb = turn3("png-bomb-20000x10000-rgba16.png");
+    expectBoundedError(run("to-cube " + bomb + " " + w / "o.exr --max-memory 512M"),
+                       "over the memory budget of 512 MiB", "to-cube", 2.0);
+    expectBoundedError(run("info " + bomb + " --max-memory 512M"),
+                       "over the memory budget of 512 MiB", "info", 2.0);
+    // An output over the budget names the file it is for.
+    expectBoundedError(run("to-cube " + sample("sky_latlong.exr") + " " + w / "big.exr" +
+                           " --size 4096 --max-memory 64M"),
+                       w / "big.exr", "output budget");
+    EXPECT_TRUE(w.files().empty());
+}
+
+TEST(Hostile, TextFromFilesNeverReachesTheTerminalRaw) {
+    REQUIRE_SHARED();
+    // An attribute name holding ESC ] 0 ; (set the title), BEL, ESC [ 2 J (clear).
+    const CliRun r = run("info " + turn3("exr-escape-inject.exr"));
+    expectBoundedError(r, "\\x1b]0;PWNED", "escape injection");
+}
+
+TEST(Hostile, OptionValuesOutsideWhatWorksAreRefused) {
+    WorkDir w;
+    const std::string in = sample("sky_latlong.exr"), out = w / "o.exr";
+    expectBoundedError(run("to-cube " + in + " " + out + " --compression bogus"),
+                       "compression 'bogus' is unknown", "compression");
+    expectBoundedError(run("to-cube " + in + " " + out + " --max-memory 99999999999999999999G"),
+                       "more memory than any machine has", "max-memory");
+    expectBoundedError(run("to-cube " + in + " " + out + " --size 2147483647"), "size 2147483647",
+                       "size");
+    EXPECT_TRUE(w.files().empty());
+    // PFM headers OpenImageIO refused with "unknown error".
+    const std::pair<const char*, const char*> pfm[] = {
+        {"PF\n", "the header has no width"},
+        {"PF\nx 10\n-1.0\n", "are not positive whole numbers"},
+        {"PF\n4 4\nzero\n", "scale 'zero' is not a non-zero number"},
+        {"PF\n10 10\n-1.0\nabc", "10x10 needs 1200 bytes of pixels; the file has 3"},
+    };
+    for (const auto& [text, says] : pfm) {
+        std::ofstream(w / "bad.pfm") << text;
+        expectBoundedError(run("info " + w / "bad.pfm"), says, text);
     }
 }
