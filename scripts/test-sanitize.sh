@@ -9,5 +9,13 @@ source "$root/scripts/generator.sh"
 cmake -S "$root" -B "$build" $(cmake_generator "$build") -DCMAKE_BUILD_TYPE=RelWithDebInfo -DENVMAP_SANITIZE=ON -DENVMAP_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" -j "$(nproc)"
 cd "$build"
+# The resampler's every-pair sweeps (test_resample, one test per source layout) run here for
+# seven of their ten sources. The sanitizers check memory and undefined behaviour, which
+# depend on the code a source takes, not on its numbers; the three left out take code that
+# another source here takes too: the plain lat-long (the OpenEXR lat-long runs the same
+# grid plus its edge texels), the hcross (the vcross: the same faces, another cross with
+# empty cells) and the equal-area octahedral square (the octahedral: the same folded
+# square). The Release suite runs all ten with the same bounds.
 ENVMAP_REQUIRE_PEERS=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --output-on-failure -j "$(nproc)"
+    ctest --output-on-failure -j "$(nproc)" -E 'EverySource/.*/src(0|2|9)_'
+

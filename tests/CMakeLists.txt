@@ -22,7 +22,8 @@ function(envmap_unit_test name src)
   target_precompile_headers(${name} REUSE_FROM envmap_test_support)
   # 600 s: the exact area filters' every-pair tests take up to 291 s under ASan with two
   # running at once (100-200 s alone).
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # NO_PRETTY_VALUES: parameterized tests name their instances themselves.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
 endfunction()
 
 # unit/<layer>/test_<module>.cpp, as lib/envmap/<layer>/<module>.cpp

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <tuple>
 
 #include "test_support.h"
 
@@ -107,9 +108,34 @@ struct Case {
     double fluxTolerance;  // relative
 };
 
+// The sweeps over every pair of comparableSpecs() run as one test per source layout (its
+// index and name in the test's name), so that no test runs for minutes and ctest shares a
+// sweep between the cores. The pairs and bounds are those of one sweep.
+class EverySource : public ::testing::TestWithParam<int> {
+  protected:
+    LayoutSpec source() const { return comparableSpecs()[static_cast<size_t>(GetParam())]; }
+};
+
+std::string sourceName(const ::testing::TestParamInfo<int>& info) {
+    std::string name = "src" + std::to_string(info.param) + "_";
+    for (char c : comparableSpecs()[static_cast<size_t>(info.param)].describe()) {
+        const bool word = std::isalnum(static_cast<unsigned char>(c));
+        if (word || name.back() != '_') name += word ? c : '_';
+    }
+    while (name.back() == '_') name.pop_back();
+    return name;
+}
+
 }  // namespace
 
-TEST(Resample, EveryPairOfLayoutsMatchesExactTexelAverages) {
+#define ENVMAP_FOR_EVERY_SOURCE(Suite)                                                        \
+    INSTANTIATE_TEST_SUITE_P(EverySource, Suite,                                              \
+                             ::testing::Range(0, static_cast<int>(comparableSpecs().size())), \
+                             sourceName)
+
+class ResampleEveryPair : public EverySource {};
+
+TEST_P(ResampleEveryPair, MatchesExactTexelAverages) {
     // Tolerances sit 2-3x above what this implementation measures (printed below); the
     // flux bound is the 0.1% the resampler promises for band-limited inputs.
     std::vector<Case> cases = {
@@ -118,11 +144,11 @@ TEST(Resample, EveryPairOfLayoutsMatchesExactTexelAverages) {
         {"sh2", shEnv(), 1.5e-3, 1e-3},
         {"vmf", vmfEnv(), 3e-2, 1e-3}};  // worst: mirror-ball source, lobe near its -Z rim
     const auto specs = comparableSpecs();
-    std::map<std::string, std::vector<Image>> srcImages;
+    const LayoutSpec ss = source();
     for (auto& cs : cases) {
         double worst = 0, worstFlux = 0;
         std::string worstPair;
-        for (const LayoutSpec& ss : specs) {
+        {
             auto from = makeLayout(ss);
             Image src = rasterize(cs.env, *from, 4);
             for (const LayoutSpec& ds : specs) {
@@ -145,8 +171,12 @@ TEST(Resample, EveryPairOfLayoutsMatchesExactTexelAverages) {
                     worst, worstPair.c_str(), worstFlux);
     }
 }
+ENVMAP_FOR_EVERY_SOURCE(ResampleEveryPair);
 
-TEST(Resample, AreaFilterKeepsConstantsAndFluxAtHalfEqualAndDoubleResolution) {
+// One test per output scale.
+class ResampleAreaFilter : public ::testing::TestWithParam<double> {};
+
+TEST_P(ResampleAreaFilter, KeepsConstantsAndFlux) {
     // The area filter gathers below about 9x between every pair of layouts: a constant must
     // come back constant (relative RMSE 1e-6, the check above) with the output at 1/2x, 1x
     // and 2x the comparable size, into OpenEXR's edge-sampled cube and lat-long too and from
@@ -185,8 +215,9 @@ TEST(Resample, AreaFilterKeepsConstantsAndFluxAtHalfEqualAndDoubleResolution) {
     for (const LayoutSpec& ss : sources) {
         auto from = makeLayout(ss);
         const Image src = rasterize(rough, *from, 1);
-        for (const LayoutSpec& base : outputs)
-            for (double scale : {0.5, 1.0, 2.0}) {
+        for (const LayoutSpec& base : outputs) {
+            const double scale = GetParam();
+            {
                 auto to = makeLayout(LayoutSpec::withSize(base.kind, int(base.size() * scale),
                                                           base.convention, base.arrangement));
                 const ResampleResult r = resample(src, *from, *to);
@@ -201,10 +232,18 @@ TEST(Resample, AreaFilterKeepsConstantsAndFluxAtHalfEqualAndDoubleResolution) {
                 if (r.relativeFluxDifference > worstFlux)
                     worstFlux = r.relativeFluxDifference, fluxPair = pair;
             }
+        }
     }
-    std::printf("[area] 1/2x, 1x, 2x: worst constant rel. RMSE %.2e (%s), worst flux %.2e (%s)\n",
-                worstConst, constPair.c_str(), worstFlux, fluxPair.c_str());
+    std::printf("[area] %gx: worst constant rel. RMSE %.2e (%s), worst flux %.2e (%s)\n",
+                GetParam(), worstConst, constPair.c_str(), worstFlux, fluxPair.c_str());
 }
+INSTANTIATE_TEST_SUITE_P(HalfEqualAndDoubleResolution, ResampleAreaFilter,
+                         ::testing::Values(0.5, 1.0, 2.0),
+                         [](const ::testing::TestParamInfo<double>& i) {
+                             return i.param < 1   ? std::string("half")
+                                    : i.param > 1 ? "double"
+                                                  : "equal";
+                         });
 
 TEST(Resample, SmallSunKeepsItsFlux) {
     Environment env = sunEnv();
@@ -298,15 +337,19 @@ Image noise(const Layout& L, unsigned seed) {
 
 }  // namespace
 
-TEST(Resample, MinificationDoesNotAlias) {
+// One test per factor and output layout (lat-long, cube).
+class ResampleMinification : public ::testing::TestWithParam<std::tuple<int, LayoutKind>> {};
+
+TEST_P(ResampleMinification, DoesNotAlias) {
     // A box over a cube texel's footprint, which is not aligned with the checkerboard's
     // squares, leaves a residue even when exact (0.029 at 8x): the area filter must leave
     // no more than the exact integral does (brute force, 64 x 64 points per texel), and
     // the mip-map filter stays near it.
     auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 1024));
     Image src = checkerboard(2048, 1024);
-    for (int factor : {8, 16}) {
-        for (LayoutKind k : {LayoutKind::LatLong, LayoutKind::Cube}) {
+    {
+        const int factor = std::get<0>(GetParam());
+        for (LayoutKind k : {std::get<1>(GetParam())}) {
             const int size = k == LayoutKind::LatLong ? 1024 / factor : int(2048 / kPi / factor);
             auto to = makeLayout(LayoutSpec::withSize(k, size));
             ResampleOptions area, fast, nearest;
@@ -326,6 +369,14 @@ TEST(Resample, MinificationDoesNotAlias) {
         }
     }
 }
+INSTANTIATE_TEST_SUITE_P(Factor, ResampleMinification,
+                         ::testing::Combine(::testing::Values(8, 16),
+                                            ::testing::Values(LayoutKind::LatLong,
+                                                              LayoutKind::Cube)),
+                         [](const ::testing::TestParamInfo<std::tuple<int, LayoutKind>>& i) {
+                             return std::to_string(std::get<0>(i.param)) + "x_to_" +
+                                    layoutName(std::get<1>(i.param));
+                         });
 
 TEST(Resample, NoSeamsAtFaceEdgesPolesOrTheLatLongSeam) {
     // Errors of texels next to a seam must be no larger than elsewhere. OpenEXR's cube
@@ -441,7 +492,9 @@ TEST(Resample, RejectsAnImageThatDoesNotMatchItsLayout) {
     EXPECT_THROW(resample(Image(10, 10, 3), *from, *to), std::exception);
 }
 
-TEST(Resample, InterpolatedMapAgreesWithTheExactMap) {
+class ResampleInterpolatedMap : public EverySource {};
+
+TEST_P(ResampleInterpolatedMap, AgreesWithTheExactMap) {
     // The area and bilinear filters interpolate the map output -> source over cells where
     // its measured error is under a twentieth of a texel; exactMap evaluates every tap. On
     // smooth inputs the two must agree far inside the accuracy the tests above ask for,
@@ -450,7 +503,8 @@ TEST(Resample, InterpolatedMapAgreesWithTheExactMap) {
     for (Filter f : {Filter::Area, Filter::Bilinear}) {
         double worst = 0;
         std::string worstPair;
-        for (const LayoutSpec& ss : comparableSpecs()) {
+        {
+            const LayoutSpec ss = source();
             auto from = makeLayout(ss);
             Image src = rasterize(env, *from, 2);
             for (const LayoutSpec& ds : comparableSpecs()) {
@@ -470,6 +524,7 @@ TEST(Resample, InterpolatedMapAgreesWithTheExactMap) {
                     filterName(f), worst, worstPair.c_str());
     }
 }
+ENVMAP_FOR_EVERY_SOURCE(ResampleInterpolatedMap);
 
 TEST(ExactArea, ConvergesToABruteForceIntegralOfTheSourceTexels) {
     // Noise sources (every texel independent: any misplaced share shows) at 8x and 2x the
@@ -512,16 +567,18 @@ TEST(ExactArea, ConvergesToABruteForceIntegralOfTheSourceTexels) {
     }
 }
 
-TEST(ExactArea, ConservesFluxForEveryPairOfLayouts) {
+class ExactAreaEveryPair : public EverySource {};
+
+TEST_P(ExactAreaEveryPair, ConservesFlux) {
     // Every pair of the layout variants above, the source at 8x the output's resolution: the
     // flux to 1e-7 (it is a partition of the sphere; 1.1e-8 measured). A constant channel
     // shows how exactly the overlaps are placed: dividing by each output texel's exact solid
     // angle, a constant comes back to within the overlaps' error (measured: 5e-6 for
     // lat-long -> cube, up to 1.4e-3 for a mirror-ball output and 1.7e-3 for mirror ball ->
     // octahedral, at the singular rims and folds that the last sub-texel level resolves).
-    std::vector<LayoutSpec> sources;
-    for (const LayoutSpec& s : comparableSpecs())
-        sources.push_back(LayoutSpec::withSize(s.kind, 8 * s.size(), s.convention, s.arrangement));
+    const LayoutSpec s = source();
+    const std::vector<LayoutSpec> sources = {
+        LayoutSpec::withSize(s.kind, 8 * s.size(), s.convention, s.arrangement)};
     Environment rough;  // two rough channels, a soft one and a constant
     rough.channels = 4;
     rough.smooth = [](Vec3 d, float* o) {
@@ -548,6 +605,7 @@ TEST(ExactArea, ConservesFluxForEveryPairOfLayouts) {
     std::printf("[exact] 8x, every pair: worst flux difference %.1e, constant rel. RMSE %.1e\n",
                 worstFlux, worstConst);
 }
+ENVMAP_FOR_EVERY_SOURCE(ExactAreaEveryPair);
 
 namespace {
 // Analytic environments for the floor tests, pointwise so that rasterize's quadrature
@@ -588,10 +646,14 @@ struct FloorRatio {
 // the source is bright: the disc and band converge slowly), and its flux within 1e-6.
 // `other`'s error is printed beside. (Both integrals read the same source; its own
 // quadrature, 4 x 4 points per texel, only sets how close the floor is to the truth.)
-void expectAtTheFloor(const std::vector<FloorRatio>& ratios, int perTexel,
+const char* const kFloorEnvironments[] = {"disc", "band", "lobes"};
+
+// `envIndex`: one of kFloorEnvironments.
+void expectAtTheFloor(const std::vector<FloorRatio>& ratios, int envIndex, int perTexel,
                       const ResampleOptions& tested, const ResampleOptions& other) {
-    const std::pair<const char*, Environment> envs[] = {
+    const std::pair<const char*, Environment> all[] = {
         {"disc", brightDisc()}, {"band", thinBand()}, {"lobes", vmfEnv()}};
+    const std::pair<const char*, Environment> envs[] = {all[envIndex]};
     for (const FloorRatio& rt : ratios) {
         auto from = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, rt.sourceHeight));
         auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, rt.faceSize, Convention::GL,
@@ -615,13 +677,28 @@ void expectAtTheFloor(const std::vector<FloorRatio>& ratios, int perTexel,
 }
 }  // namespace
 
-TEST(ExactArea, ReachesTheFloorOfAnExactIntegralAtEveryMinification) {
+// One test per ratio.
+using FloorCase = std::tuple<FloorRatio, int>;  // the ratio, kFloorEnvironments' index
+std::string floorName(const ::testing::TestParamInfo<FloorCase>& i) {
+    return "at" + std::string(std::get<0>(i.param).name) + "_" +
+           kFloorEnvironments[std::get<1>(i.param)];
+}
+
+class ExactAreaFloor : public ::testing::TestWithParam<FloorCase> {};
+
+TEST_P(ExactAreaFloor, ReachesTheFloorOfAnExactIntegral) {
     // The area filter (the scatter), the mip-map filter beside it. Source texels of 0.18,
     // 0.35, 0.70 degrees, output texels of 5.6 and 2.8 degrees at a face's centre.
     ResampleOptions area, fast;
     fast.filter = Filter::Fast;
-    expectAtTheFloor({{1024, 16, "32x"}, {512, 32, "8x"}, {256, 32, "4x"}}, 4, area, fast);
+    expectAtTheFloor({std::get<0>(GetParam())}, std::get<1>(GetParam()), 4, area, fast);
 }
+INSTANTIATE_TEST_SUITE_P(Minification, ExactAreaFloor,
+                         ::testing::Combine(::testing::Values(FloorRatio{1024, 16, "32x"},
+                                                              FloorRatio{512, 32, "8x"},
+                                                              FloorRatio{256, 32, "4x"}),
+                                            ::testing::Range(0, 3)),
+                         floorName);
 
 TEST(ExactArea, MagnificationStaysSmooth) {
     // Magnifying, the area filter gathers over the limited piecewise-linear reconstruction:
@@ -725,7 +802,7 @@ namespace {
 // from a finer output. Bounds per kind, just above the measured worst (printed with
 // ENVMAP_TEST_VERBOSE=1). A constant channel shows how exactly the footprints' shares are
 // placed.
-void expectFluxForEveryPair(int scale) {
+void expectFluxForEveryPair(int scale, const LayoutSpec& s0) {
     Environment rough;  // two rough channels, a soft one and a constant
     rough.channels = 4;
     rough.smooth = [](Vec3 d, float* o) {
@@ -740,7 +817,7 @@ void expectFluxForEveryPair(int scale) {
         std::string fluxPair, constPair;
     };
     std::map<std::string, Worst> worst;
-    for (const LayoutSpec& s0 : comparableSpecs()) {
+    {
         const LayoutSpec ss =
             LayoutSpec::withSize(s0.kind, scale * s0.size() / 2, s0.convention, s0.arrangement);
         auto from = makeLayout(ss);
@@ -777,25 +854,26 @@ void expectFluxForEveryPair(int scale) {
 }
 }  // namespace
 
-// (Three tests, one per source size, to stay within the per-test timeout under ASan.)
-TEST(ExactGather, ConservesFluxForEveryPairFromAHalfSizeSource) {
-    expectFluxForEveryPair(1);
+// One test per source layout and size.
+class ExactGatherEveryPair : public EverySource {};
+TEST_P(ExactGatherEveryPair, ConservesFluxFromAHalfSizeSource) {
+    expectFluxForEveryPair(1, source());
 }
-TEST(ExactGather, ConservesFluxForEveryPairFromASameSizeSource) {
-    expectFluxForEveryPair(2);
+TEST_P(ExactGatherEveryPair, ConservesFluxFromASameSizeSource) {
+    expectFluxForEveryPair(2, source());
 }
-TEST(ExactGather, ConservesFluxForEveryPairFromADoubleSizeSource) {
-    expectFluxForEveryPair(4);
+TEST_P(ExactGatherEveryPair, ConservesFluxFromADoubleSizeSource) {
+    expectFluxForEveryPair(4, source());
 }
+ENVMAP_FOR_EVERY_SOURCE(ExactGatherEveryPair);
 
-TEST(ExactGather, ConvergesToABruteForceIntegralOfTheSourceTexels) {
-    // As the scatter's test, at 4x, 2x and 1:1 (the source's texels 1/4 to 1 output texel
-    // wide), for pairs that exercise every seam kind, against a brute force of the same
-    // limited piecewise-linear reconstruction (linearAt).
-    struct Pair {
-        LayoutSpec from, to;
-    };
-    const std::vector<Pair> pairs = {
+namespace {
+struct Pair {
+    LayoutSpec from, to;
+};
+// Pairs that exercise every seam kind, the sources 1/4 to 1 output texel wide.
+std::vector<Pair> gatherConvergencePairs() {
+    return {
         {LayoutSpec::withSize(LayoutKind::LatLong, 64), LayoutSpec::withSize(LayoutKind::Cube, 16)},
         {LayoutSpec::withSize(LayoutKind::LatLong, 32), LayoutSpec::withSize(LayoutKind::Cube, 16)},
         {LayoutSpec::withSize(LayoutKind::Cube, 32, Convention::GL, CubeArrangement::HStrip),
@@ -811,7 +889,17 @@ TEST(ExactGather, ConvergesToABruteForceIntegralOfTheSourceTexels) {
         {LayoutSpec::withSize(LayoutKind::LatLong, 64),
          LayoutSpec::withSize(LayoutKind::EqualAreaOctahedral, 48)},
     };
-    for (const Pair& pr : pairs) {
+}
+}  // namespace
+
+// One test per pair.
+class ExactGatherConvergence : public ::testing::TestWithParam<int> {};
+
+TEST_P(ExactGatherConvergence, ToABruteForceIntegralOfTheSourceTexels) {
+    // As the scatter's test, at 4x, 2x and 1:1, against a brute force of the same limited
+    // piecewise-linear reconstruction (linearAt).
+    {
+        const Pair pr = gatherConvergencePairs()[static_cast<size_t>(GetParam())];
         auto from = makeLayout(pr.from), to = makeLayout(pr.to);
         const Image src = noise(*from, 11);
         const ResampleResult r = resample(src, *from, *to, exactFilter());
@@ -827,15 +915,25 @@ TEST(ExactGather, ConvergesToABruteForceIntegralOfTheSourceTexels) {
             << pr.from.describe() << " -> " << pr.to.describe();
     }
 }
+INSTANTIATE_TEST_SUITE_P(Pair, ExactGatherConvergence,
+                         ::testing::Range(0, static_cast<int>(gatherConvergencePairs().size())));
 
-TEST(ExactGather, ReachesTheFloorOfAnExactIntegralAt2xAnd1to1) {
+class ExactGatherFloor : public ::testing::TestWithParam<FloorCase> {};
+
+TEST_P(ExactGatherFloor, ReachesTheFloorOfAnExactIntegral) {
     // Where the scatter declines: lat-long source texels of 0.70 and 1.41 degrees to 64-px
     // faces (1.41 degrees at a face's centre). The default area filter gathers here (as the
     // exact filter does); the mip-map filter's error is printed beside.
     ResampleOptions fast;
     fast.filter = Filter::Fast;
-    expectAtTheFloor({{256, 64, "2x"}, {128, 64, "1:1"}}, 8, ResampleOptions{}, fast);
+    expectAtTheFloor({std::get<0>(GetParam())}, std::get<1>(GetParam()), 8, ResampleOptions{},
+                     fast);
 }
+INSTANTIATE_TEST_SUITE_P(Ratio, ExactGatherFloor,
+                         ::testing::Combine(::testing::Values(FloorRatio{256, 64, "2x"},
+                                                              FloorRatio{128, 64, "1to1"}),
+                                            ::testing::Range(0, 3)),
+                         floorName);
 
 TEST(ExactGather, MagnificationIsSmoothAndKeepsTheRange) {
     // Magnifying 4x (more output texels than source ones), the gather integrates the
@@ -950,7 +1048,10 @@ TEST(ExactGather, FootprintsAroundACubeCornerKeepTheirArea) {
 // environment (values 0.1 to 1.9), measured worst 3.1e-4 of the mean value gathering and
 // 5.6e-4 scattering (a mirror ball, next to its -Z; elsewhere 2e-7, float rounding); bound
 // 1e-3, apart from the few texels on a singular point (below).
-TEST(ExactGather, SymmetricOrbitsMatchEveryTexelsOwnFootprint) {
+// One test per source scale.
+class ExactGatherSymmetry : public ::testing::TestWithParam<int> {};
+
+TEST_P(ExactGatherSymmetry, OrbitsMatchEveryTexelsOwnFootprint) {
     Environment rough;
     rough.channels = 3;
     rough.smooth = [](Vec3 d, float* o) {
@@ -989,8 +1090,9 @@ TEST(ExactGather, SymmetricOrbitsMatchEveryTexelsOwnFootprint) {
     ResampleOptions direct = exactFilter();
     direct.useSymmetry = false;
     double worstOverall = 0;
-    for (const Case& c : cases)
-        for (int scale : {1, 2, 4}) {
+    const int scale = GetParam();
+    for (const Case& c : cases) {
+        {
             LayoutSpec sized = LayoutSpec::withSize(c.from.kind, c.from.size() * scale,
                                                     c.from.convention, c.from.arrangement);
             sized.orientation = c.from.orientation;
@@ -1030,8 +1132,13 @@ TEST(ExactGather, SymmetricOrbitsMatchEveryTexelsOwnFootprint) {
             EXPECT_LE(singular, scale == 4 ? 24 : 0) << pair;  // (values: 8 texels of 3)
             EXPECT_NEAR(a.relativeFluxDifference, b.relativeFluxDifference, 1e-6) << pair;
         }
+    }
     std::printf(
         "[symmetry] worst difference %.1e of the mean value (apart from singular points "
         "when scattering)\n",
         worstOverall);
 }
+INSTANTIATE_TEST_SUITE_P(SourceScale, ExactGatherSymmetry, ::testing::Values(1, 2, 4),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                             return std::to_string(i.param) + "x";
+                         });
