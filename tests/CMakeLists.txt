@@ -56,7 +56,7 @@ function(envmap_e2e_test name)
     # sanitized binaries run several times slower: scale the time bounds of the tests
     target_compile_definitions(${name} PRIVATE ENVMAP_TIME_SCALE=6)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 900)
 endfunction()
 envmap_e2e_test(test_cli)
 envmap_e2e_test(test_hostile)

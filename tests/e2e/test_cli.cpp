@@ -286,7 +286,23 @@ TEST(Cli, BadInputGivesOneLineErrorsAndLeavesNothing) {
     }
 }
 
-TEST(Cli, RealMapThroughEveryLayoutAndBack) {
+namespace {
+const char* const kRoundTripTargets[] = {"to-cube --arrangement hcross",
+                                         "to-cube --arrangement vcross",
+                                         "to-cube --arrangement 3x2",
+                                         "to-cube --arrangement exr --convention openexr",
+                                         "to-angular",
+                                         "to-mirrorball",
+                                         "to-paraboloid",
+                                         "to-octahedral",
+                                         "to-octahedral --equal-area",
+                                         "to-latlong --convention zup"};
+}  // namespace
+
+// One test per layout.
+class CliRealMap : public ::testing::TestWithParam<int> {};
+
+TEST_P(CliRealMap, ThroughALayoutAndBack) {
     REQUIRE_SHARED()
     const std::string src = sharedPath("maps/openexr-images/KernerEnvLatLong.exr");
     LayoutSpec ls;
@@ -295,17 +311,8 @@ TEST(Cli, RealMapThroughEveryLayoutAndBack) {
     auto L = makeLayout(ls);
     const Image orig = readImage(src);
     const auto fo = computeFlux(orig, *L);
-    const char* targets[] = {"to-cube --arrangement hcross",
-                             "to-cube --arrangement vcross",
-                             "to-cube --arrangement 3x2",
-                             "to-cube --arrangement exr --convention openexr",
-                             "to-angular",
-                             "to-mirrorball",
-                             "to-paraboloid",
-                             "to-octahedral",
-                             "to-octahedral --equal-area",
-                             "to-latlong --convention zup"};
-    for (const char* t : targets) {
+    {
+        const char* t = kRoundTripTargets[GetParam()];
         WorkDir w;
         const std::string cmd(t),
             sub = cmd.substr(0, cmd.find(' ')),
@@ -326,6 +333,13 @@ TEST(Cli, RealMapThroughEveryLayoutAndBack) {
         EXPECT_NEAR(fb[0] / fo[0], 1.0, 0.01) << t;
     }
 }
+INSTANTIATE_TEST_SUITE_P(EveryLayout, CliRealMap, ::testing::Range(0, 10),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                             std::string name;
+                             for (char c : std::string(kRoundTripTargets[i.param]).substr(3))
+                                 if (std::isalnum(static_cast<unsigned char>(c))) name += c;
+                             return name;
+                         });
 
 TEST(Cli, AnalyzeReportsALayoutAndAFile) {
     CliRun r = run("analyze cube --size 64 --json --match latlong");

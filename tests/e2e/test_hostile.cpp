@@ -91,11 +91,15 @@ const auto* const kHostileEnvironment = ::testing::AddGlobalTestEnvironment(new 
 
 }  // namespace
 
-TEST(Hostile, OpenEXRFuzzCasesFailCleanly) {
+// Two tests, each taking every other file.
+class HostileOpenExrFuzz : public ::testing::TestWithParam<int> {};
+
+TEST_P(HostileOpenExrFuzz, CasesFailCleanly) {
     const fs::path dir = fs::path(ENVMAP_SHARED_DIR) / "bad-input/openexr-fuzz";
     if (!fs::exists(dir)) GTEST_SKIP() << "../shared/bad-input is absent";
     int n = 0;
     for (const auto& e : fs::directory_iterator(dir)) {
+        if (n++ % 2 != GetParam()) continue;
         const std::string f = quote(e.path().string());
         {
             WorkDir w;
@@ -116,10 +120,13 @@ TEST(Hostile, OpenEXRFuzzCasesFailCleanly) {
             expectCleanOutcome(r, w, cmd, true);
             EXPECT_EQ(r.code, 1) << cmd;
         }
-        ++n;
     }
     EXPECT_EQ(n, 20);
 }
+INSTANTIATE_TEST_SUITE_P(Half, HostileOpenExrFuzz, ::testing::Values(0, 1),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                             return i.param ? std::string("odd") : std::string("even");
+                         });
 
 TEST(Hostile, FuzzingRegressionsFailCleanly) {
     int n = 0;
@@ -140,7 +147,10 @@ TEST(Hostile, FuzzingRegressionsFailCleanly) {
     EXPECT_GE(n, 1);
 }
 
-TEST(Hostile, TruncatedAndCorruptedMapsFailCleanly) {
+// One test per original map.
+class HostileDamagedMap : public ::testing::TestWithParam<int> {};
+
+TEST_P(HostileDamagedMap, TruncatedAndCorruptedCopiesFailCleanly) {
     WorkDir src;
     std::vector<std::string> originals = {sample("sky_latlong.exr"), sample("sky_cross.hdr")};
     // a PNG, a PFM and a tiled, mip-mapped OpenEXR from the shared set when present
@@ -153,8 +163,11 @@ TEST(Hostile, TruncatedAndCorruptedMapsFailCleanly) {
     originals.push_back(src / "sky.pfm");
     if (envmap::test::haveShared())
         originals.push_back(envmap::test::sharedPath("maps/openexr-images/KernerEnvLatLong.exr"));
-    int variant = 0;
-    for (const std::string& orig : originals) {
+    if (static_cast<size_t>(GetParam()) >= originals.size())
+        GTEST_SKIP() << "../shared/maps is absent";
+    int variant = 9 * GetParam();
+    {
+        const std::string& orig = originals[static_cast<size_t>(GetParam())];
         const std::string bytes = bytesOf(orig);
         const std::string ext = fs::path(orig).extension().string();
         std::vector<std::pair<std::string, std::string>> variants;
@@ -181,6 +194,14 @@ TEST(Hostile, TruncatedAndCorruptedMapsFailCleanly) {
         }
     }
 }
+namespace {
+const char* const kDamagedMapNames[] = {"sky_latlong_exr", "sky_cross_hdr", "sky_png", "sky_pfm",
+                                        "KernerEnvLatLong_exr"};
+}  // namespace
+INSTANTIATE_TEST_SUITE_P(Original, HostileDamagedMap, ::testing::Range(0, 5),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                             return std::string(kDamagedMapNames[i.param]);
+                         });
 
 // Starts a 4096x2048 float zip EXR write (long enough to be caught in the act) and returns
 // its PID once a temporary with data in it exists; -1 if the write finished first.

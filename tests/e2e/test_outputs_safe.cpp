@@ -185,6 +185,10 @@ TEST(OutputsSafe, BatchReplacesOnlyWhatItMadeAndNeverAnInput) {
         expectOneLineError(run("batch " + m + " --report " + report), 2, report, report);
         EXPECT_FALSE(fs::exists(w / "out.exr")) << "the jobs ran before the refusal";
     }
+    // A report into a missing folder failed only after every job had run.
+    expectOneLineError(run("batch " + m + " --report " + w / "missing/r.json"), 1,
+                       "folder " + w / "missing" + " does not exist", "report folder");
+    EXPECT_FALSE(fs::exists(w / "out.exr")) << "the jobs ran before the refusal";
     EXPECT_EQ(bytesOf(m), sm);
     EXPECT_EQ(bytesOf(a), sa);
     ASSERT_EQ(run("batch " + m + " -q --report " + w / "r.json").code, 0);

@@ -576,8 +576,6 @@ void OutputGroup::commit() {
     }
 }
 
-namespace {}  // namespace
-
 namespace {
 
 // .ktx2 / .dds inputs (gpu_texture.h): level 0 as envmap holds a map.

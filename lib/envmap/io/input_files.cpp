@@ -39,27 +39,19 @@ void InputFiles::add(const std::vector<std::string>& paths) {
 }
 
 void InputFiles::addOne(const std::string& path) {
-    Entry e;
-    e.path = path;
-    e.canonical = canonicalName(path);
+    byName_.emplace(canonicalName(path), path);
     struct stat st {};
-    if (::stat(path.c_str(), &st) == 0) {
-        e.exists = true;
-        e.dev = st.st_dev;
-        e.ino = st.st_ino;
-    }
-    entries_.push_back(std::move(e));
+    if (::stat(path.c_str(), &st) == 0)
+        byInode_.emplace(std::make_pair(st.st_dev, st.st_ino), path);
 }
 
 std::string InputFiles::find(const std::string& output) const {
-    if (entries_.empty()) return "";
-    const std::string canonical = canonicalName(output);
+    if (byName_.empty()) return "";
+    if (auto it = byName_.find(canonicalName(output)); it != byName_.end()) return it->second;
     struct stat st {};
-    const bool exists = ::stat(output.c_str(), &st) == 0;
-    for (const Entry& e : entries_) {
-        if (e.canonical == canonical) return e.path;
-        if (exists && e.exists && e.dev == st.st_dev && e.ino == st.st_ino) return e.path;
-    }
+    if (::stat(output.c_str(), &st) == 0)
+        if (auto it = byInode_.find({st.st_dev, st.st_ino}); it != byInode_.end())
+            return it->second;
     return "";
 }
 

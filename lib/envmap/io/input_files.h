@@ -6,7 +6,10 @@
 
 #include <sys/types.h>
 
+#include <map>
 #include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace envmap {
@@ -22,18 +25,13 @@ class InputFiles {
     // The recorded input that `output` would replace, or "" when it is none of them.
     std::string find(const std::string& output) const;
 
-    bool empty() const { return entries_.empty(); }
+    bool empty() const { return byName_.empty(); }
 
   private:
-    struct Entry {
-        std::string path;       // as given
-        std::string canonical;  // symlinks of its existing part resolved
-        bool exists = false;
-        dev_t dev = 0;
-        ino_t ino = 0;
-    };
     void addOne(const std::string& path);
-    std::vector<Entry> entries_;
+    // Canonical name -> the path as given; (device, inode) -> the path as given.
+    std::unordered_map<std::string, std::string> byName_;
+    std::map<std::pair<dev_t, ino_t>, std::string> byInode_;
 };
 
 }  // namespace envmap

@@ -3,6 +3,7 @@
 #include <envmap/io/colour.h>
 #include <envmap/tasks/pipeline.h>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -61,6 +62,12 @@ std::vector<std::string> outputFiles(const std::string& path, LayoutKind kind) {
 }
 
 WriteOptions guardingInputs(WriteOptions write, const std::vector<std::string>& inputs) {
+    // A batch job's inputs are already the run's: no copy of its set per job.
+    if (write.inputs && std::all_of(inputs.begin(), inputs.end(), [&](const std::string& in) {
+            return in.empty() ||
+                   (!isFacePattern(in) && !isHalfPattern(in) && !write.inputs->find(in).empty());
+        }))
+        return write;
     auto all =
         write.inputs ? std::make_shared<InputFiles>(*write.inputs) : std::make_shared<InputFiles>();
     all->add(inputs);
