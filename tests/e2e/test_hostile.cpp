@@ -345,14 +345,15 @@ void expectBoundedError(const CliRun& r, const std::string& names, const std::st
 
 }  // namespace
 
-TEST(Hostile, ManifestsThatCrashedOrMisledAreRefusedWithOneLine) {
+TEST(Hostile, HostileManifestsAreRefusedWithOneLine) {
     REQUIRE_SHARED();
     WorkDir w;
     const std::string in = sample("sky_latlong.exr");
-    // Nested 100,000 deep: the error serialised the value recursively (SIGSEGV).
+    // Nested 100,000 deep: serialising the value into an error message would overflow the
+    // stack.
     expectBoundedError(run("batch " + turn3("deep-nesting-segv.json")), "nested more than",
                        "deep nesting");
-    // 100,000 threads: std::terminate when thread creation failed.
+    // 100,000 threads: more than a process may start.
     expectBoundedError(run("batch " + turn3("threads-100000-abort.json")), "threads",
                        "100000 threads");
     auto manifest = [&](const std::string& name, const std::string& text) {
@@ -384,9 +385,9 @@ TEST(Hostile, ThreadRequestsAreBoundedAndRefusedThreadsDegradeGracefully) {
     const std::string in = sample("sky_latlong.exr");
     expectBoundedError(run("to-cube " + in + " " + w / "o.exr --size 16 --threads 100000"),
                        "--threads", "--threads 100000");
-    // Under a process limit (ulimit -u) thread creation fails: std::terminate before, now
-    // fewer workers or, where a codec's pool cannot start, a one-line error. The limit binds
-    // only an unprivileged user, so the run is as nobody, in a folder it may write.
+    // Under a process limit (ulimit -u) thread creation fails: that must mean fewer
+    // workers or, where a codec's pool cannot start, a one-line error, never std::terminate. The
+    // limit binds only an unprivileged user, so the run is as nobody, in a folder it may write.
     if (::geteuid() != 0) GTEST_SKIP() << "needs root to run as nobody";
     fs::permissions(w.path, fs::perms::all);
     const std::string map = w / "map.exr";
@@ -423,10 +424,10 @@ TEST(Hostile, MeshesCannotHangReadForeverOrBeQuadratic) {
     fs::remove(w / "r.exr");
     expectBoundedError(render(w / "fifo.mtl"), "not a regular file", "a FIFO as the mesh");
     expectBoundedError(render("/dev/zero"), "not a regular file", "/dev/zero as the mesh");
-    // One face of 100,000 corners: triangulation is quadratic (67 s before).
+    // One face of 100,000 corners: triangulation is quadratic in them (about a minute).
     expectBoundedError(render(turn3("obj-polygon-100k.obj")), "more than 4096 corners",
                        "100k corners");
-    // Numbers tinyobjloader read as other values.
+    // Numbers tinyobjloader would read as other values.
     const std::pair<const char*, const char*> bad[] = {
         {"v nan nan nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "line 1: 'nan' is not a finite number"},
         {"v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n", "line 2: 'inf' is not a finite number"},
@@ -463,7 +464,7 @@ TEST(Hostile, TruncatedFilesThatDecodersFillAreRefused) {
 TEST(Hostile, TheMemoryBudgetIsCheckedBeforeAnyDecode) {
     REQUIRE_SHARED();
     WorkDir w;
-    // 1.5 MB that decodes to 1.5 GB: refused after 10.8 s before, by the header now.
+    // 1.5 MB that decodes to 3 GB as float: refused from its header, before any decode.
     const std::string bomb = turn3("png-bomb-20000x10000-rgba16.png");
     expectBoundedError(run("to-cube " + bomb + " " + w / "o.exr --max-memory 512M"),
                        "over the memory budget of 512 MiB", "to-cube", 2.0);
@@ -493,7 +494,7 @@ TEST(Hostile, OptionValuesOutsideWhatWorksAreRefused) {
     expectBoundedError(run("to-cube " + in + " " + out + " --size 2147483647"), "size 2147483647",
                        "size");
     EXPECT_TRUE(w.files().empty());
-    // PFM headers OpenImageIO refused with "unknown error".
+    // PFM headers that OpenImageIO's reader refuses without saying why.
     const std::pair<const char*, const char*> pfm[] = {
         {"PF\n", "the header has no width"},
         {"PF\nx 10\n-1.0\n", "are not positive whole numbers"},

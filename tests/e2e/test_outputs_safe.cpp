@@ -61,8 +61,8 @@ struct SmallDisk {
 
 }  // namespace
 
-// PNG's encoder returned success on a full disk and its truncated file replaced the good
-// one; every format now goes through the checked writer.
+// OpenImageIO's PNG encoder returns success on a full disk: every format goes through the
+// checked writer, and none may replace the good file.
 TEST(OutputsSafe, AFullDiskNeverReplacesAGoodFileInAnyFormat) {
     WorkDir w;
     SmallDisk disk(w / "small", "4m");
@@ -104,7 +104,7 @@ TEST(OutputsSafe, AFullDiskNeverReplacesAGoodFileInAnyFormat) {
         EXPECT_EQ(e.path().filename().string().rfind("p", 0), std::string::npos)
             << "left " << e.path();
 
-    // A batch job to PNG fails (it reported "done" before), and so does its rerun.
+    // A batch job to PNG fails, and so does its rerun (no empty file left to skip).
     const std::string manifest = w / "m.json";
     std::ofstream(manifest) << R"({"jobs": [{"input": ")" << in << R"(", "output": ")" << disk.dir
                             << R"(/b.png", "to": "latlong", "width": 2048,
@@ -185,7 +185,7 @@ TEST(OutputsSafe, BatchReplacesOnlyWhatItMadeAndNeverAnInput) {
         expectOneLineError(run("batch " + m + " --report " + report), 2, report, report);
         EXPECT_FALSE(fs::exists(w / "out.exr")) << "the jobs ran before the refusal";
     }
-    // A report into a missing folder failed only after every job had run.
+    // A report into a missing folder is refused before the first job.
     expectOneLineError(run("batch " + m + " --report " + w / "missing/r.json"), 1,
                        "folder " + w / "missing" + " does not exist", "report folder");
     EXPECT_FALSE(fs::exists(w / "out.exr")) << "the jobs ran before the refusal";
@@ -214,8 +214,8 @@ TEST(OutputsSafe, BatchReplacesOnlyWhatItMadeAndNeverAnInput) {
     expectNoTemporaries(w.path.string(), "batch");
 }
 
-// The existence check and the rename were two steps: two writers of one new output both
-// "succeeded". The rename now refuses an existing file, so exactly one wins.
+// An existence check and a rename are two steps between which another writer can finish;
+// the rename itself refuses an existing file, so exactly one of two writers wins.
 TEST(OutputsSafe, OfTwoWritersOfANewOutputExactlyOneSucceeds) {
     WorkDir w;
     for (int round = 0; round < 4; ++round) {
@@ -233,7 +233,7 @@ TEST(OutputsSafe, OfTwoWritersOfANewOutputExactlyOneSucceeds) {
 }
 
 // The temporary's name adds about 40 bytes and the host name to the output's: a name near
-// NAME_MAX failed although the output itself fits.
+// NAME_MAX must still be written.
 TEST(OutputsSafe, OutputNamesUpToNameMaxAreWritten) {
     WorkDir w;
     for (size_t length : {200, 240, 251}) {

@@ -254,7 +254,8 @@ size_t estimateBytes(const std::string& input, const ConvertOptions& o) {
 namespace {
 
 // Limits on what a manifest may be: far above any real one, far below what costs memory or
-// stack (a value nested 100,000 deep crashed the serialiser of an error message).
+// stack (nlohmann's serialiser recurses: a value nested 100,000 deep in an error message
+// overflows the stack).
 constexpr size_t kMaxManifestBytes = size_t(64) << 20;
 constexpr int kMaxManifestDepth = 32;
 

@@ -1,9 +1,9 @@
 // The bytes of one output file, every write checked. Encoders report some failures of the
-// file under them and not others: OpenImageIO's PNG writer, for one, returned success on a
-// full disk and its truncated file was renamed over a good one. Every encoder envmap uses
-// therefore writes through this proxy (OpenImageIO's IOProxy, which all of its writers for
-// envmap's formats accept), which keeps the first error that write(2), pwrite(2) or
-// close(2) returned; the caller asks for it before renaming the temporary into place.
+// file under them and not others: OpenImageIO 2.4's PNG writer, for one, returns success on
+// a full disk, leaving a truncated file that would be renamed over a good one. Every encoder
+// envmap uses therefore writes through this proxy (OpenImageIO's IOProxy, which all of its writers
+// for envmap's formats accept), which keeps the first error that write(2), pwrite(2) or close(2)
+// returned; the caller asks for it before renaming the temporary into place.
 //
 // What is checked is what the kernel reports, at every write and at the close. A power
 // loss after the rename is not covered: that would need an fsync per file (0.28 s for a
