@@ -16,6 +16,11 @@ cd "$build"
 # grid plus its edge texels), the hcross (the vcross: the same faces, another cross with
 # empty cells) and the equal-area octahedral square (the octahedral: the same folded
 # square). The Release suite runs all ten with the same bounds.
+# The floor, aliasing and convergence tests are left to the Release suite too: most of their
+# time is the test's own brute-force reference (up to 384 x 384 points per texel), and the
+# resampler's paths they take (the scatter from a lat-long, the gather at 2x and 1:1) are
+# those the every-pair sweeps above take under the sanitizers.
 ENVMAP_REQUIRE_PEERS=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --output-on-failure -j "$(nproc)" -E 'EverySource/.*/src(0|2|9)_'
+    ctest --output-on-failure -j "$(nproc)" \
+    -E 'EverySource/.*/src(0|2|9)_|/ExactAreaFloor\.|/ExactGatherFloor\.|/ResampleMinification\.|/ExactGatherConvergence\.'
 
