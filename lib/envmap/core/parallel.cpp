@@ -21,6 +21,19 @@ int resolveThreads(int requested) {
     return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
+std::vector<std::thread> startThreads(int count, const std::function<void()>& work) {
+    std::vector<std::thread> pool;
+    pool.reserve(static_cast<size_t>(std::max(0, count)));
+    for (int t = 0; t < count; ++t) {
+        try {
+            pool.emplace_back(work);
+        } catch (const std::system_error&) {
+            break;
+        }
+    }
+    return pool;
+}
+
 void parallelFor(int count, int threads, const std::function<void(int)>& body) {
     threads = std::min(resolveThreads(threads), std::max(1, count));
     std::atomic<int> next{0};
@@ -39,18 +52,8 @@ void parallelFor(int count, int threads, const std::function<void(int)>& body) {
             }
         }
     };
-    // The calling thread is one of the workers. A thread the system refuses to create
-    // (RLIMIT_NPROC, memory for its stack) only means fewer workers: items are claimed
-    // dynamically, so those already running, and the caller, take its share.
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<size_t>(threads) - 1);
-    for (int t = 1; t < threads; ++t) {
-        try {
-            pool.emplace_back(worker);
-        } catch (const std::system_error&) {
-            break;
-        }
-    }
+    // The calling thread is one of the workers.
+    std::vector<std::thread> pool = startThreads(threads - 1, worker);
     worker();
     for (auto& t : pool) t.join();
     if (error) std::rethrow_exception(error);

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <functional>
+#include <thread>
+#include <vector>
 
 namespace envmap {
 
@@ -13,6 +15,12 @@ constexpr int kMaxThreads = 1024;
 // Threads to use for `requested` (0 = all hardware threads). Throws Error(Usage) outside
 // [0, kMaxThreads].
 int resolveThreads(int requested);
+
+// Starts up to `count` threads running `work` and returns them, to be joined. A thread the
+// system refuses to create (RLIMIT_NPROC, memory for its stack) only means fewer: the
+// threads started so far are returned, so that work claimed dynamically is shared by them
+// and the caller.
+std::vector<std::thread> startThreads(int count, const std::function<void()>& work);
 
 // Calls body(item) for item in [0, count) on `threads` threads, dynamically scheduled.
 // The first exception thrown by a body is rethrown after all threads stop. The caller is

@@ -16,7 +16,6 @@
 #include <filesystem>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <system_error>
 #include <thread>
 
 namespace fs = std::filesystem;
@@ -212,16 +211,9 @@ BatchResult runBatch(const std::vector<BatchJob>& all, const BatchOptions& o) {
             freed.notify_all();
         }
     };
-    // The calling thread is a worker; a worker the system refuses to start (a process
-    // limit) leaves its jobs to the others.
-    std::vector<std::thread> pool;
-    for (int w = 1; w < workers; ++w) {
-        try {
-            pool.emplace_back(worker);
-        } catch (const std::system_error&) {
-            break;
-        }
-    }
+    // The calling thread is a worker; one the system refuses to start leaves its jobs to
+    // the others.
+    std::vector<std::thread> pool = startThreads(workers - 1, worker);
     worker();
     for (auto& t : pool) t.join();
 
