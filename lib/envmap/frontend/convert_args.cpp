@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <sstream>
 
 namespace envmap {
@@ -139,14 +138,12 @@ void toFileOptions(const FileArgs& a, FileOptions* f, const std::string& p) {
     }
     if (!a.compression.empty()) {
         // OpenEXR's compressions as OpenImageIO names them, with an optional ":level".
-        static const char* known[] = {"none",  "rle", "zips", "zip",  "piz",
-                                      "pxr24", "b44", "b44a", "dwaa", "dwab"};
+        static const std::vector<std::string> known = {"none",  "rle", "zips", "zip",  "piz",
+                                                       "pxr24", "b44", "b44a", "dwaa", "dwab"};
         const std::string name = a.compression.substr(0, a.compression.find(':'));
-        if (std::find(std::begin(known), std::end(known), name) == std::end(known))
-            throw Error(ErrorKind::Usage,
-                        p + "compression '" + a.compression +
-                            "' is unknown (one of: none, rle, zips, zip, piz, pxr24, b44, b44a, "
-                            "dwaa, dwab)");
+        if (std::find(known.begin(), known.end(), name) == known.end())
+            throw Error(ErrorKind::Usage, p + "compression '" + a.compression +
+                                              "' is unknown (one of: " + joinNames(known) + ")");
     }
     o.write.compression = a.compression;
     o.write.overwrite = a.force;
