@@ -389,6 +389,9 @@ TEST(Hostile, ThreadRequestsAreBoundedAndRefusedThreadsDegradeGracefully) {
     // workers or, where a codec's pool cannot start, a one-line error, never std::terminate. The
     // limit binds only an unprivileged user, so the run is as nobody, in a folder it may write.
     if (::geteuid() != 0) GTEST_SKIP() << "needs root to run as nobody";
+    const std::string asNobody = "setpriv --reuid=nobody --regid=nogroup --clear-groups ";
+    if (std::system((asNobody + "test -x " + std::string(ENVMAP_EXE)).c_str()) != 0)
+        GTEST_SKIP() << "nobody cannot run " << ENVMAP_EXE << " (a folder on its way is private)";
     fs::permissions(w.path, fs::perms::all);
     const std::string map = w / "map.exr";
     fs::copy_file(in, map);
