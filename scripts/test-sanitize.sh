@@ -22,5 +22,5 @@ cd "$build"
 # those the every-pair sweeps above take under the sanitizers.
 ENVMAP_REQUIRE_PEERS=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --output-on-failure -j "$(nproc)" \
-    -E 'EverySource/.*/src(0|2|9)_|/ExactAreaFloor\.|/ExactGatherFloor\.|/ResampleMinification\.|/ExactGatherConvergence\.'
+    -E 'EverySource/.*/src(0|2|9)_|/ExactScatterFloor\.|/ExactGatherFloor\.|/ResampleMinification\.|/ExactGatherConvergence\.'
 

@@ -1,6 +1,6 @@
 #include <envmap/analysis/analysis.h>
+#include <envmap/core/detail/name_table.h>
 #include <envmap/core/error.h>
-#include <envmap/core/name_table.h>
 #include <envmap/core/parallel.h>
 
 #include <algorithm>

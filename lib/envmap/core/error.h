@@ -25,6 +25,7 @@ enum class Remedy {
     MemoryBudget,  // an image is over the memory budget (maxBytes)
     SourceLayout,  // the input's layout cannot be detected (LayoutHints::kind)
     OcioConfig,    // a colour space was named but no OpenColorIO config is known
+    NonFinite,     // the source holds NaN or infinity (NanPolicy, or another filter)
 };
 
 // A message as one printable line: control bytes (a file's attribute names and values

@@ -1,18 +1,19 @@
 // Reconstruction/integration filters of the resampler.
 //   area     (default) box over the output texel's solid angle, exact. When minifying by
 //            about 9x in pixels or more: every source texel, piecewise constant, split
-//            among the output texels by its exact overlap with each (resample.cpp, "exact
-//            area filter"). Below that, between every pair of layouts: each output
-//            texel's footprint clipped against the source's texels (resample.cpp,
-//            "gathering"), about 2x the time of fast at 1:1 between lat-long and cube;
+//            among the output texels by its exact overlap with each
+//            (resample/exact_scatter.h). Below that, between every pair of layouts: each
+//            output texel's footprint clipped against the source's texels
+//            (resample/exact_gather.h), about 2x the time of fast at 1:1 between lat-long and cube;
 //            texels at a disc's rim or with point-sampled sub-texels are divided by their
 //            pieces' solid angles, so that constants stay constant. In camera lookups
 //            (lookup.h) the same as fast;
 //   exact    the exact area integral at every ratio and between every pair: as area, but
 //            every texel divided by its own solid angle, so that the flux is conserved to
 //            rounding except at folds and rims. About 3.5x the time of fast from a light probe,
-//            about 10x where the grids share no symmetry. A source holding NaN or infinity takes
-//            the fast path (both exact filters). In camera lookups the same as fast;
+//            about 10x where the grids share no symmetry. A source holding NaN or infinity has no
+//            integral: area then takes the fast path, and exact refuses it (Error). In
+//            camera lookups the same as fast;
 //   fast     box over the output texel's solid angle, approximately: stratified samples
 //            over the texel, each weighted by the output's solid-angle density, read from
 //            the pyramid level whose texels match the sample spacing (a mip-map filter);

@@ -1,7 +1,7 @@
+#include <envmap/core/detail/name_table.h>
 #include <envmap/core/error.h>
 #include <envmap/core/layout.h>
 #include <envmap/core/layouts/factories.h>
-#include <envmap/core/name_table.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include <envmap/core/footprint.h>
+#include <envmap/core/detail/footprint.h>
 #include <envmap/core/lookup.h>
 
 #include <algorithm>
@@ -8,7 +8,7 @@ namespace {
 // A camera pixel's footprint is not a texel of any layout, so the exact area filter's
 // overlaps do not apply: the three box filters take the mip-map path.
 Filter lookupFilter(Filter f) {
-    return f == Filter::Fast || f == Filter::Exact ? Filter::Area : f;
+    return f == Filter::Area || f == Filter::Exact ? Filter::Fast : f;
 }
 bool usesLevels(Filter f) {
     return f == Filter::Area || f == Filter::Exact || f == Filter::Fast || f == Filter::Gaussian;
@@ -42,7 +42,7 @@ void EnvironmentLookup::sample(Vec3 d, Vec3 dx, Vec3 dy, float* out) const {
     int level, n, m;
     chooser.choose(
         a, b, [&] { return detail::directionExtents(from, d, chords); }, 1, &level, &n, &m);
-    if (n == 1 && m == 1 && filter_ == Filter::Area) return pyramid_.bilinear(level, d, out);
+    if (n == 1 && m == 1 && filter_ == Filter::Fast) return pyramid_.bilinear(level, d, out);
     const int nc = channels();
     float sample[64];
     std::vector<float> wide(nc > 64 ? nc : 0);

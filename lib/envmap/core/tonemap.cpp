@@ -1,4 +1,4 @@
-#include <envmap/core/name_table.h>
+#include <envmap/core/detail/name_table.h>
 #include <envmap/core/parallel.h>
 #include <envmap/core/tonemap.h>
 

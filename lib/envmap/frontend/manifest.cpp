@@ -1,6 +1,6 @@
 // Batch manifests: JSON -> validated BatchJobs (schema in docs/batch.md).
+#include <envmap/core/detail/hash.h>
 #include <envmap/core/error.h>
-#include <envmap/core/hash.h>
 #include <envmap/core/parallel.h>
 #include <envmap/frontend/convert_args.h>
 #include <envmap/frontend/manifest.h>

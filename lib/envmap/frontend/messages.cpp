@@ -19,6 +19,11 @@ std::string describe(const Error& e, Vocabulary v) {
         case Remedy::OcioConfig:
             return what + (cli ? " (pass --ocio-config or set $OCIO)"
                                : " (give \"ocio-config\" or set $OCIO)");
+        case Remedy::NonFinite:
+            return what + (cli ? " (replace them with --nan zero or --nan neighbors, or use "
+                                 "--filter area)"
+                               : " (replace them with \"nan\": \"zero\" or \"neighbors\", or "
+                                 "use \"filter\": \"area\")");
     }
     return what;
 }

@@ -1,6 +1,6 @@
 #include <Imath/half.h>
+#include <envmap/core/detail/name_table.h>
 #include <envmap/core/error.h>
-#include <envmap/core/name_table.h>
 #include <envmap/io/dds.h>
 #include <envmap/io/gpu_texture.h>
 #include <envmap/io/ktx2.h>

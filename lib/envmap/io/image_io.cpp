@@ -1,12 +1,12 @@
 #include <OpenEXR/openexr.h>
 #include <OpenImageIO/imageio.h>
+#include <envmap/core/detail/name_table.h>
 #include <envmap/core/error.h>
-#include <envmap/core/name_table.h>
 #include <envmap/core/parallel.h>
+#include <envmap/io/detail/output_file.h>
 #include <envmap/io/gpu_texture.h>
 #include <envmap/io/image_io.h>
 #include <envmap/io/input_files.h>
-#include <envmap/io/output_file.h>
 #include <envmap/io/temporary_files.h>
 #include <fcntl.h>
 #include <png.h>

@@ -1,6 +1,6 @@
 #include <dirent.h>
+#include <envmap/core/detail/hash.h>
 #include <envmap/core/error.h>
-#include <envmap/core/hash.h>
 #include <envmap/io/temporary_files.h>
 #include <fcntl.h>
 #include <signal.h>

@@ -1,5 +1,5 @@
+#include <envmap/core/detail/name_table.h>
 #include <envmap/core/error.h>
-#include <envmap/core/name_table.h>
 #include <envmap/core/parallel.h>
 #include <envmap/render/render.h>
 

@@ -1,10 +1,10 @@
 // Running a batch: shard selection, up-to-date checks, the job pool under core and memory
 // budgets, failure isolation, the JSON report.
+#include <envmap/core/detail/hash.h>
+#include <envmap/core/detail/name_table.h>
+#include <envmap/core/detail/stopwatch.h>
 #include <envmap/core/error.h>
-#include <envmap/core/hash.h>
-#include <envmap/core/name_table.h>
 #include <envmap/core/parallel.h>
-#include <envmap/core/stopwatch.h>
 #include <envmap/io/image_io.h>
 #include <envmap/tasks/batch.h>
 

@@ -1,6 +1,6 @@
+#include <envmap/core/detail/stopwatch.h>
 #include <envmap/core/error.h>
 #include <envmap/core/pyramid.h>
-#include <envmap/core/stopwatch.h>
 #include <envmap/tasks/convert.h>
 
 #include <chrono>

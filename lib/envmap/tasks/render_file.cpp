@@ -1,5 +1,5 @@
+#include <envmap/core/detail/stopwatch.h>
 #include <envmap/core/error.h>
-#include <envmap/core/stopwatch.h>
 #include <envmap/tasks/render_file.h>
 
 #include <chrono>

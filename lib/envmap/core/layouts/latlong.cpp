@@ -1,12 +1,11 @@
 // Lat-long (equirectangular) layout; conventions in envmap/layout.h.
+#include <envmap/core/detail/fast_math.h>
 #include <envmap/core/error.h>
+#include <envmap/core/layouts/factories.h>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
-
-#include <envmap/core/fast_math.h>
-#include <envmap/core/layouts/factories.h>
 
 namespace envmap::detail {
 namespace {

@@ -1,4 +1,4 @@
-#include <envmap/io/output_file.h>
+#include <envmap/io/detail/output_file.h>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
