@@ -24,6 +24,7 @@ if(ENVMAP_SANITIZE)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(EnvmapDependencies)
 
 add_subdirectory(lib)
