@@ -5,7 +5,7 @@
 # sees. Packages the developers' machines happen to have cannot hide a missing install
 # step here.
 #
-#   fresh-machine-check.sh [--no-cache] [--keep-log DIR]
+#   fresh-machine-check.sh [--no-cache] [--all-tests] [--keep-log DIR]
 #
 # The debootstrap base is cached as a tarball in $ENVMAP_FRESH_CACHE (default
 # /var/cache/envmap-fresh) and reused; --no-cache builds it from nothing (and refreshes
@@ -16,12 +16,14 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 use_cache=1
+all_tests=0
 logdir=""
 while (($#)); do
     case "$1" in
         --no-cache) use_cache=0 ;;
+        --all-tests) all_tests=1 ;;
         --keep-log) logdir="$2"; shift ;;
-        *) echo "usage: $0 [--no-cache] [--keep-log DIR]" >&2; exit 2 ;;
+        *) echo "usage: $0 [--no-cache] [--all-tests] [--keep-log DIR]" >&2; exit 2 ;;
     esac
     shift
 done
@@ -119,6 +121,13 @@ else
     echo "fresh-machine-check: base made in $((SECONDS - t)) s"
 fi
 
+# The test command runs every test but the core layer's (label core): those need nothing
+# the machine installs, only the compiler (tests/unit/core/core_alone.cpp links the layer
+# alone), and are the suite's heaviest part; .ci/run has run them on the host beside this.
+# --all-tests runs them here too.
+ctest_args="-LE ^core\$"
+((all_tests)) && ctest_args=""
+
 # One machine per command: each must stand alone on a new machine.
 failed=0
 for i in "${!commands[@]}"; do
@@ -154,6 +163,7 @@ for i in "${!commands[@]}"; do
     # In the background, so that INT/TERM reach the trap (and the cleanup) at once.
     chroot "$dir" /usr/bin/env -i HOME=/root LANG=C.UTF-8 TERM=dumb \
         PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
+        ENVMAP_CTEST_ARGS="$ctest_args" \
         /bin/bash -c "cd /root/envmap && $cmd" >"$log" 2>&1 &
     rc=0
     wait $! || rc=$?

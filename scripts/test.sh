@@ -6,5 +6,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/build.sh" -DENVMAP_BUILD_TESTS=ON -DENVMAP_BUILD_BENCH=ON
 cd "${ENVMAP_BUILD_DIR:-$root/build}"
 # The checks against real tools (tests/e2e/test_peers.cpp) fail instead of skipping when a
-# peer is missing: the line above installed them.
-ENVMAP_REQUIRE_PEERS=1 ctest --output-on-failure -j "$(nproc)"
+# peer is missing: the line above installed them. ENVMAP_CTEST_ARGS: more ctest arguments
+# (scripts/fresh-machine-check.sh selects by label with it).
+read -ra extra <<<"${ENVMAP_CTEST_ARGS:-}"
+ENVMAP_REQUIRE_PEERS=1 ctest --output-on-failure -j "$(nproc)" "${extra[@]}"
