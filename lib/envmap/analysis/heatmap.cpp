@@ -1,8 +1,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
-#include <envmap/core/error.h>
 #include <envmap/analysis/heatmap.h>
-#include <envmap/io/image_io.h>
+#include <envmap/core/error.h>
 
 #include <algorithm>
 #include <cmath>
@@ -125,16 +124,8 @@ Image renderHeatmap(const Image& values, const HeatmapOptions& o) {
         }
         text(buf, bx + barW + 8, std::clamp(y + 5, 14, H - 4), label(value), 13);
     }
-    return img;
-}
-
-void writeHeatmap(const std::string& path, const Image& values, const HeatmapOptions& o,
-                  const WriteOptions& write) {
-    Image img = renderHeatmap(values, o);
     img.metadata["oiio:ColorSpace"] = "sRGB";
-    WriteOptions wo = write;
-    wo.type = PixelType::UInt8;
-    writeImage(path, img, wo);
+    return img;
 }
 
 }  // namespace envmap

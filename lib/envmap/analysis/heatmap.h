@@ -5,7 +5,6 @@
 #pragma once
 
 #include <envmap/core/image.h>
-#include <envmap/io/image_io.h>
 
 #include <string>
 
@@ -21,13 +20,9 @@ struct HeatmapOptions {
 };
 
 // `values` has one channel; 0 (or non-finite) is "no data" (outside the valid region) and
-// is drawn dark grey.
+// is drawn dark grey. The picture is sRGB-encoded, and its metadata says so
+// (oiio:ColorSpace), for the 8-bit file the tasks layer writes it into (tasks/analyze.h).
 Image renderHeatmap(const Image& values, const HeatmapOptions& options);
-
-// renderHeatmap, written as an 8-bit sRGB PNG (temporary name, renamed when complete).
-// `write` gives overwrite, temporaries and notices; the pixel type is always 8-bit.
-void writeHeatmap(const std::string& path, const Image& values, const HeatmapOptions& options,
-                  const WriteOptions& write);
 
 // The colour of t in [0, 1] on the ramp (a 10-point sampling of matplotlib's viridis).
 void heatColour(double t, float* rgb);

@@ -1,15 +1,11 @@
-#include <envmap/core/error.h>
 #include <envmap/analysis/heatmap.h>
-#include <envmap/io/image_io.h>
 #include <envmap/analysis/report.h>
+#include <envmap/core/error.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <sstream>
-
-namespace fs = std::filesystem;
 
 namespace envmap {
 namespace {
@@ -105,12 +101,14 @@ std::string cdfSvg(const std::vector<std::pair<std::string, std::vector<double>>
     return s.str();
 }
 
-void writePicture(const std::string& dir, const std::string& name, const Image& values,
-                  const std::string& title, const WriteOptions& replace) {
+ReportFile picture(const std::string& name, const Image& values, const std::string& title) {
     HeatmapOptions ho;
     ho.title = title;
     ho.maxSide = 640;
-    writeHeatmap((fs::path(dir) / name).string(), values, ho, replace);
+    ReportFile f;
+    f.name = name;
+    f.picture = renderHeatmap(values, ho);
+    return f;
 }
 
 }  // namespace
@@ -131,15 +129,10 @@ int sizeForTexelBudget(LayoutKind kind, long long budget) {
     throw Error(ErrorKind::Usage, std::string("no size of ") + layoutName(kind) + " fits");
 }
 
-std::vector<ReportEntry> writeReport(const std::string& dir, const ReportOptions& o) {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir))
-        throw Error(ErrorKind::Output, dir + ": cannot create the report folder");
-    WriteOptions replace = o.write;
-    replace.overwrite = true;
+Report makeReport(const ReportOptions& o) {
     const std::vector<LayoutKind> kinds = o.layouts.empty() ? allLayoutKinds() : o.layouts;
-    std::vector<ReportEntry> entries;
+    Report report;
+    std::vector<ReportEntry>& entries = report.entries;
     std::vector<std::pair<std::string, std::vector<double>>> cdf;
     for (LayoutKind k : kinds) {
         auto L = makeLayout(LayoutSpec::withSize(k, sizeForTexelBudget(k, o.texelBudget)));
@@ -153,17 +146,18 @@ std::vector<ReportEntry> writeReport(const std::string& dir, const ReportOptions
                      {Quantity::Anisotropy, "anisotropy (singular value ratio)"}};
         for (const auto& s : shown) {
             const std::string stem = base + "_" + quantityName(s.q);
-            writePicture(dir, stem + ".png", quantityImage(*L, s.q, o.threads),
-                         base + ": " + s.title, replace);
-            writePicture(dir, stem + "_sphere.png", quantityOnSphere(*L, s.q, 640, o.threads),
-                         base + " on the sphere: " + s.title, replace);
+            report.files.push_back(
+                picture(stem + ".png", quantityImage(*L, s.q, o.threads), base + ": " + s.title));
+            report.files.push_back(picture(stem + "_sphere.png",
+                                           quantityOnSphere(*L, s.q, 640, o.threads),
+                                           base + " on the sphere: " + s.title));
             e.pictures.push_back(stem + ".png");
             e.pictures.push_back(stem + "_sphere.png");
         }
         cdf.emplace_back(L->spec().describe(), normalizedSolidAngles(*L, o.threads));
         entries.push_back(std::move(e));
     }
-    writeTextFile((fs::path(dir) / "solid_angle_cdf.svg").string(), cdfSvg(cdf), replace);
+    report.files.push_back({"solid_angle_cdf.svg", Image(), cdfSvg(cdf)});
 
     std::ostringstream h;
     h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
@@ -197,8 +191,8 @@ std::vector<ReportEntry> writeReport(const std::string& dir, const ReportOptions
             h << "<img src=\"" << p << "\" alt=\"" << p << "\">\n";
     }
     h << "</body></html>\n";
-    writeTextFile((fs::path(dir) / "index.html").string(), h.str(), replace);
-    return entries;
+    report.files.push_back({"index.html", Image(), h.str()});
+    return report;
 }
 
 }  // namespace envmap

@@ -3,6 +3,7 @@
 #include <envmap/analysis/heatmap.h>
 #include <envmap/analysis/report.h>
 #include <envmap/core/error.h>
+#include <envmap/io/face_patterns.h>
 #include <envmap/io/image_io.h>
 #include <envmap/tasks/analyze.h>
 #include <envmap/tasks/pipeline.h>
@@ -12,11 +13,35 @@
 namespace envmap {
 namespace {
 
+// A heatmap picture (renderHeatmap: sRGB-encoded, and tagged so) as an 8-bit file.
+void writePicture(const std::string& path, const Image& picture, const WriteOptions& write) {
+    WriteOptions wo = write;
+    wo.type = PixelType::UInt8;
+    writeImage(path, picture, wo);
+}
+
 void writeHeatmap(const std::string& path, const Image& values, const std::string& title,
                   const WriteOptions& write) {
     HeatmapOptions ho;
     ho.title = title;
-    envmap::writeHeatmap(path, values, ho, write);
+    writePicture(path, renderHeatmap(values, ho), write);
+}
+
+// The report's folder (created), its pictures and pages, always replaced.
+void writeReport(const std::string& dir, const ReportOptions& options, const WriteOptions& write) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec || !std::filesystem::is_directory(dir))
+        throw Error(ErrorKind::Output, dir + ": cannot create the report folder");
+    WriteOptions replace = write;
+    replace.overwrite = true;
+    for (const ReportFile& f : makeReport(options).files) {
+        const std::string path = (std::filesystem::path(dir) / f.name).string();
+        if (f.picture.width > 0)
+            writePicture(path, f.picture, replace);
+        else
+            writeTextFile(path, f.text, replace);
+    }
 }
 
 std::string title(Quantity q, const LayoutSpec& s) {
@@ -41,8 +66,7 @@ AnalyzeResult analyze(const AnalyzeOptions& given) {
         ro.layouts = o.reportLayouts;
         ro.texelBudget = o.reportTexels;
         ro.threads = o.threads;
-        ro.write = o.write;
-        writeReport(o.reportDir, ro);
+        writeReport(o.reportDir, ro, o.write);
         r.written.push_back(o.reportDir + "/index.html");
     }
     if (o.subject.empty()) {
