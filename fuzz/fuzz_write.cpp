@@ -6,6 +6,7 @@
 // Invariants: success or envmap::Error; after an Error the good file is byte-identical and
 // no temporary is left; after success the file reads back with the written size.
 #include <envmap/core/error.h>
+#include <envmap/io/face_patterns.h>
 #include <envmap/io/gpu_texture.h>
 #include <envmap/io/image_io.h>
 #include <unistd.h>

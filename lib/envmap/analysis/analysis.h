@@ -4,9 +4,9 @@
 // valid region; closed-form limits per layout are in docs/analysis.md.
 #pragma once
 
-#include <envmap/io/detect.h>
 #include <envmap/core/image.h>
 #include <envmap/core/layout.h>
+#include <envmap/io/detect.h>
 
 #include <optional>
 #include <string>

@@ -4,9 +4,9 @@
 // mean over its texels is a solid-angle-weighted mean over the sphere.
 #pragma once
 
-#include <envmap/io/detect.h>
 #include <envmap/core/image.h>
 #include <envmap/core/layout.h>
+#include <envmap/io/detect.h>
 
 #include <optional>
 #include <string>

@@ -1,7 +1,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
-#include <envmap/core/error.h>
 #include <envmap/analysis/environment.h>
+#include <envmap/core/error.h>
 #include <envmap/core/parallel.h>
 
 #include <algorithm>

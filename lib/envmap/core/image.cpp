@@ -2,6 +2,8 @@
 #include <envmap/core/image.h>
 #include <sys/mman.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 
@@ -58,6 +60,16 @@ int Image::alphaChannel() const {
         if (channelNames[k] == "A" || channelNames[k] == "alpha" || channelNames[k] == "a")
             return k;
     return -1;
+}
+
+void applyExposure(Image& img, double stops) {
+    if (stops == 0) return;
+    const float k = static_cast<float>(std::exp2(stops));
+    const int alpha = img.alphaChannel();
+    const int colour = std::min(img.channels, 3);
+    for (size_t p = 0; p < img.pixels.size(); p += img.channels)
+        for (int c = 0; c < colour; ++c)
+            if (c != alpha) img.pixels[p + c] *= k;
 }
 
 }  // namespace envmap

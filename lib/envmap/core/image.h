@@ -81,4 +81,7 @@ struct Image {
 // Default channel names for c channels: R G B A, then "c4", "c5", ...
 std::vector<std::string> defaultChannelNames(int c);
 
+// Multiplies the colour channels (the first three, never alpha) by 2^stops.
+void applyExposure(Image& img, double stops);
+
 }  // namespace envmap

@@ -183,6 +183,10 @@ Convention defaultConvention(CubeArrangement a) {
     return a == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL;
 }
 
+CubeArrangement defaultArrangement(Convention c) {
+    return c == Convention::OpenEXR ? CubeArrangement::OpenEXR : CubeArrangement::HCross;
+}
+
 Mat3 LayoutSpec::conventionFrame() const {
     const Mat3 mirrorX = mirrorXMatrix(), identity;
     const bool exrCube = kind == LayoutKind::Cube && arrangement == CubeArrangement::OpenEXR;

@@ -125,8 +125,10 @@ std::vector<std::string> conventionNames();                          // the cano
 const char* arrangementName(CubeArrangement a);                      // "hcross", ..., "3x2", "exr"
 std::optional<CubeArrangement> parseArrangement(const std::string& name);
 std::vector<std::string> arrangementNames();
-// The preset when none is given: openexr for OpenEXR's own cube arrangement, else gl.
+// The defaults each implies when only the other is given: OpenEXR's cube arrangement and
+// its preset go together (openexr <-> exr); otherwise gl and hcross.
 Convention defaultConvention(CubeArrangement a);
+CubeArrangement defaultArrangement(Convention c);
 
 struct Orientation {
     double yawDeg = 0, pitchDeg = 0, rollDeg = 0;

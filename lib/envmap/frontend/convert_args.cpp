@@ -1,20 +1,12 @@
 #include <envmap/core/error.h>
 #include <envmap/frontend/convert_args.h>
+#include <envmap/io/face_patterns.h>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 namespace envmap {
-namespace {
-
-template <class T, class F>
-T parseOrThrow(const std::string& what, const std::string& v, F parse,
-               const std::vector<std::string>& names) {
-    return parseOption<T>(what, v, parse, names);
-}
-
-}  // namespace
 
 std::vector<double> parseNumberList(const std::string& s, size_t minCount, size_t maxCount,
                                     const std::string& option, const std::string& form) {
@@ -88,13 +80,12 @@ size_t parseByteSize(const std::string& s, const std::string& option) {
 PresetChoice parsePreset(const std::string& conv, const std::string& arr, const std::string& p) {
     PresetChoice c;
     if (!arr.empty())
-        c.arrangement = parseOrThrow<CubeArrangement>(p + "arrangement", arr, parseArrangement,
-                                                      arrangementOptionNames());
+        c.arrangement = parseOption<CubeArrangement>(p + "arrangement", arr, parseArrangement,
+                                                     arrangementOptionNames());
     if (!conv.empty())
         c.convention =
-            parseOrThrow<Convention>(p + "convention", conv, parseConvention, conventionNames());
-    if (arr.empty() && c.convention == Convention::OpenEXR)
-        c.arrangement = CubeArrangement::OpenEXR;
+            parseOption<Convention>(p + "convention", conv, parseConvention, conventionNames());
+    if (arr.empty()) c.arrangement = defaultArrangement(c.convention);
     if (conv.empty()) c.convention = defaultConvention(c.arrangement);
     return c;
 }
@@ -103,13 +94,13 @@ LayoutHints parseLayoutHints(const std::string& from, const std::string& conv,
                              const std::string& arr, const std::string& p) {
     LayoutHints h;
     if (!from.empty())
-        h.kind = parseOrThrow<LayoutKind>(p + "from", from, parseLayoutName, layoutNames());
+        h.kind = parseOption<LayoutKind>(p + "from", from, parseLayoutName, layoutNames());
     if (!conv.empty())
-        h.convention = parseOrThrow<Convention>(p + "from-convention", conv, parseConvention,
-                                                conventionNames());
+        h.convention = parseOption<Convention>(p + "from-convention", conv, parseConvention,
+                                               conventionNames());
     if (!arr.empty())
-        h.arrangement = parseOrThrow<CubeArrangement>(p + "from-arrangement", arr, parseArrangement,
-                                                      arrangementOptionNames());
+        h.arrangement = parseOption<CubeArrangement>(p + "from-arrangement", arr, parseArrangement,
+                                                     arrangementOptionNames());
     return h;
 }
 
@@ -120,7 +111,7 @@ void toFileOptions(const FileArgs& a, FileOptions* f, const std::string& p) {
     o.from = parseLayoutHints(a.from, a.fromConvention, a.fromArrangement, p);
     o.rotate = parseRotation(a.rotate, a.flip, p + "rotate");
     o.exposure = a.exposure;
-    o.nan = parseOrThrow<NanPolicy>(p + "nan", a.nan, parseNanPolicy, nanPolicyNames());
+    o.nan = parseOption<NanPolicy>(p + "nan", a.nan, parseNanPolicy, nanPolicyNames());
     o.colourspaceIn = a.colourIn;
     o.colourspaceOut = a.colourOut;
     o.ocioConfig = a.ocioConfig;
@@ -128,13 +119,13 @@ void toFileOptions(const FileArgs& a, FileOptions* f, const std::string& p) {
     // for .ktx2 / .dds (where half and float name rgba16f and rgba32f).
     if (isTextureOutput(a.output)) {
         o.texelFormat =
-            parseOrThrow<TexelFormat>(p + "format", a.format, parseTexelFormat, texelFormatNames());
+            parseOption<TexelFormat>(p + "format", a.format, parseTexelFormat, texelFormatNames());
     } else {
         if (parseTexelFormat(a.format) && !parsePixelType(a.format))
             throw Error(ErrorKind::Usage, p + "format " + a.format +
                                               " is a texel format, for .ktx2 / .dds outputs only");
         o.write.type =
-            parseOrThrow<PixelType>(p + "format", a.format, parsePixelType, pixelTypeNames());
+            parseOption<PixelType>(p + "format", a.format, parsePixelType, pixelTypeNames());
     }
     if (!a.compression.empty()) {
         // OpenEXR's compressions as OpenImageIO names them, with an optional ":level".
@@ -148,7 +139,7 @@ void toFileOptions(const FileArgs& a, FileOptions* f, const std::string& p) {
     o.write.compression = a.compression;
     o.write.overwrite = a.force;
     if (!a.toneMap.empty())
-        o.toneMap = parseOrThrow<ToneMap>(p + "tonemap", a.toneMap, parseToneMap, toneMapNames());
+        o.toneMap = parseOption<ToneMap>(p + "tonemap", a.toneMap, parseToneMap, toneMapNames());
     if (!a.maxMemory.empty()) o.maxBytes = parseByteSize(a.maxMemory, p + "max-memory");
 }
 
@@ -165,15 +156,15 @@ ConvertOptions toConvertOptions(LayoutKind to, const ConvertArgs& a, const std::
         o.size = a.width / 2;
     }
     if (!a.convention.empty())
-        o.toConvention = parseOrThrow<Convention>(p + "convention", a.convention, parseConvention,
-                                                  conventionNames());
+        o.toConvention = parseOption<Convention>(p + "convention", a.convention, parseConvention,
+                                                 conventionNames());
     if (!a.arrangement.empty() && a.arrangement != "faces")
-        o.toArrangement = parseOrThrow<CubeArrangement>(p + "arrangement", a.arrangement,
-                                                        parseArrangement, arrangementOptionNames());
+        o.toArrangement = parseOption<CubeArrangement>(p + "arrangement", a.arrangement,
+                                                       parseArrangement, arrangementOptionNames());
     if (a.arrangement == "faces" && !isFacePattern(a.output))
         throw Error(ErrorKind::Usage, p + "arrangement faces needs {face} in the output, e.g. "
                                           "out_{face}.exr");
-    o.resample.filter = parseOrThrow<Filter>(p + "filter", a.filter, parseFilter, filterNames());
+    o.resample.filter = parseOption<Filter>(p + "filter", a.filter, parseFilter, filterNames());
     o.resample.threads = a.threads;
     return o;
 }

@@ -4,6 +4,7 @@
 #include <envmap/core/parallel.h>
 #include <envmap/frontend/convert_args.h>
 #include <envmap/frontend/manifest.h>
+#include <envmap/io/face_patterns.h>
 #include <envmap/io/image_io.h>
 #include <glob.h>
 

@@ -71,14 +71,4 @@ void convertColourSpace(Image& img, const std::string& from, const std::string& 
     }
 }
 
-void applyExposure(Image& img, double stops) {
-    if (stops == 0) return;
-    const float k = static_cast<float>(std::exp2(stops));
-    const int alpha = img.alphaChannel();
-    const int colour = std::min(img.channels, 3);
-    for (size_t p = 0; p < img.pixels.size(); p += img.channels)
-        for (int c = 0; c < colour; ++c)
-            if (c != alpha) img.pixels[p + c] *= k;
-}
-
 }  // namespace envmap

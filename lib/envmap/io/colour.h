@@ -21,7 +21,4 @@ void linearToSrgb(Image& img);
 void convertColourSpace(Image& img, const std::string& from, const std::string& to,
                         const std::string& configPath);
 
-// Multiplies the colour channels by 2^stops.
-void applyExposure(Image& img, double stops);
-
 }  // namespace envmap

@@ -127,24 +127,10 @@ void writeImage(const std::string& path, const Image& img, const WriteOptions& o
 void writeTextFile(const std::string& path, const std::string& content,
                    const WriteOptions& options);
 
-// --- multi-file layouts: a pattern with "{face}" (cube) or "{half}" (paraboloid) ---
-bool isFacePattern(const std::string& path);
-bool isHalfPattern(const std::string& path);
-// The files a path names: the six faces of a {face} pattern, the front and back of a
-// {half} pattern, else the path itself.
-std::vector<std::string> patternFiles(const std::string& path);
-const char* faceFileName(int face);  // px nx py ny pz nz (OpenGL face order)
-// Six files -> one horizontal strip (+X -X +Y -Y +Z -Z). On input the face names
-// px.., posx.., +x.. (and upper case) are accepted.
-Image readCubeFaces(const std::string& pattern, const ReadOptions& options = {},
-                    FileInfo* info = nullptr);
-void writeCubeFaces(const std::string& pattern, const Image& hstrip, const WriteOptions& options);
-// Two files (front, back) <-> one 2N x N image.
-Image readParaboloidHalves(const std::string& pattern, const ReadOptions& options = {},
-                           FileInfo* info = nullptr);
-void writeParaboloidHalves(const std::string& pattern, const Image& img,
-                           const WriteOptions& options);
-std::string expandPattern(const std::string& pattern, const std::string& token,
-                          const std::string& value);
+// The n equal side-by-side cells of `img` as n files (n = files.size(): six cube faces, two
+// paraboloid halves), encoded in parallel with one pixel type, all finished before any is
+// renamed (or handed to options.group). Throws Error(Output).
+void writeSideBySide(const std::vector<std::string>& files, const Image& img,
+                     const WriteOptions& options);
 
 }  // namespace envmap

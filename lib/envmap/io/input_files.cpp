@@ -1,3 +1,4 @@
+#include <envmap/io/face_patterns.h>
 #include <envmap/io/image_io.h>
 #include <envmap/io/input_files.h>
 #include <sys/stat.h>

@@ -5,6 +5,7 @@
 #include <envmap/core/detail/stopwatch.h>
 #include <envmap/core/error.h>
 #include <envmap/core/parallel.h>
+#include <envmap/io/face_patterns.h>
 #include <envmap/io/image_io.h>
 #include <envmap/tasks/batch.h>
 

@@ -1,6 +1,7 @@
 #include <envmap/core/detail/stopwatch.h>
 #include <envmap/core/error.h>
 #include <envmap/core/pyramid.h>
+#include <envmap/io/face_patterns.h>
 #include <envmap/tasks/convert.h>
 
 #include <chrono>
@@ -34,8 +35,8 @@ ConvertReport convertFile(const ConvertOptions& given) {
 
     LayoutSpec ts;
     ts.kind = o.to;
-    ts.arrangement = o.toArrangement.value_or(
-        o.toConvention == Convention::OpenEXR ? CubeArrangement::OpenEXR : CubeArrangement::HCross);
+    ts.arrangement =
+        o.toArrangement.value_or(defaultArrangement(o.toConvention.value_or(Convention::GL)));
     if (o.to == LayoutKind::Cube && isFacePattern(o.output))
         ts.arrangement = CubeArrangement::HStrip;
     ts.convention = o.toConvention.value_or(

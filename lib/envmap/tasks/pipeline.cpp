@@ -1,6 +1,7 @@
 #include <envmap/core/error.h>
 #include <envmap/core/parallel.h>
 #include <envmap/io/colour.h>
+#include <envmap/io/face_patterns.h>
 #include <envmap/tasks/pipeline.h>
 
 #include <algorithm>

@@ -1,5 +1,6 @@
 #include <envmap/core/detail/stopwatch.h>
 #include <envmap/core/error.h>
+#include <envmap/io/face_patterns.h>
 #include <envmap/tasks/prefilter_file.h>
 
 #include <chrono>

@@ -1,7 +1,7 @@
 // The procedural sky: deterministic, its sun carries its analytic flux L * 2 pi (1 - cos r)
 // into every layout, and the sun is thousands of times the sky.
-#include <envmap/core/flux.h>
 #include <envmap/analysis/environment.h>
+#include <envmap/core/flux.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +12,7 @@
 
 using namespace envmap;
 
-TEST(Generate, IsDeterministicForAnyThreadCount) {
+TEST(Environment, IsDeterministicForAnyThreadCount) {
     SkyParams p;
     p.orientationGrid = true;
     auto L = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 64));
@@ -22,7 +22,7 @@ TEST(Generate, IsDeterministicForAnyThreadCount) {
     EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.bytes()), 0);
 }
 
-TEST(Generate, SunFluxIsAnalyticInEveryLayout) {
+TEST(Environment, SunFluxIsAnalyticInEveryLayout) {
     // The same sky without its disc (the sun's light on the ground stays in both).
     SkyParams on;
     const Environment sky = proceduralSky(on);
@@ -48,7 +48,7 @@ TEST(Generate, SunFluxIsAnalyticInEveryLayout) {
     std::printf("sun flux against L * 2 pi (1 - cos r): worst relative error %.2e\n", worst);
 }
 
-TEST(Generate, SunIsThousandsOfTimesTheSky) {
+TEST(Environment, SunIsThousandsOfTimesTheSky) {
     SkyParams p;
     auto L = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, 1024));
     const Image img = rasterize(proceduralSky(p), *L, 1);

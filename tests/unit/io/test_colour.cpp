@@ -1,6 +1,6 @@
 // Colour: the built-in sRGB curve and OpenColorIO configs.
-#include <envmap/io/colour.h>
 #include <envmap/core/error.h>
+#include <envmap/io/colour.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -28,15 +28,6 @@ TEST(Colour, SrgbCurveMatchesTheStandard) {
     }
     linearToSrgb(lin);
     for (size_t k = 0; k < img.pixels.size(); ++k) EXPECT_NEAR(lin.pixels[k], img.pixels[k], 1e-5);
-}
-
-TEST(Colour, ExposureScalesColourNotAlpha) {
-    Image img(1, 1, 4);
-    for (int c = 0; c < 4; ++c) img.at(0, 0)[c] = 1.0f;
-    applyExposure(img, 2);
-    EXPECT_EQ(img.at(0, 0)[0], 4.0f);
-    EXPECT_EQ(img.at(0, 0)[2], 4.0f);
-    EXPECT_EQ(img.at(0, 0)[3], 1.0f);
 }
 
 TEST(Colour, OcioConfigTransforms) {

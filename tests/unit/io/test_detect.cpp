@@ -1,6 +1,6 @@
 // Layout detection from metadata and image shape.
-#include <envmap/io/detect.h>
 #include <envmap/core/error.h>
+#include <envmap/io/detect.h>
 #include <gtest/gtest.h>
 
 #include <random>

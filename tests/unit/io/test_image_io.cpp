@@ -1,5 +1,6 @@
 // Image I/O: round trips per format, metadata, atomic writes, budgets, multi-file layouts.
 #include <envmap/core/error.h>
+#include <envmap/io/face_patterns.h>
 #include <envmap/io/image_io.h>
 #include <gtest/gtest.h>
 

@@ -2,13 +2,12 @@
 // mirror is the view of the mirrored camera, a cube face seen face-on is the planar
 // reflection formula, the pinhole view is the planar map; antialiasing by coverage,
 // filtering of a distant sphere, meshes, the torus, tone curves.
-#include <envmap/render/camera.h>
-#include <envmap/core/error.h>
 #include <envmap/analysis/environment.h>
+#include <envmap/core/error.h>
 #include <envmap/core/lookup.h>
-#include <envmap/render/render.h>
 #include <envmap/core/resample.h>
-#include <envmap/core/tonemap.h>
+#include <envmap/render/camera.h>
+#include <envmap/render/render.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -434,22 +433,4 @@ TEST(Render, TorusHits) {
     const Vec3 dir = normalize({1, 0, 0.001});
     EXPECT_TRUE(torus->intersect({-3, 0.3999, 0}, dir, 0, HUGE_VAL, &h));
     EXPECT_FALSE(torus->intersect({-3, 0.4001, 0}, dir, 0, HUGE_VAL, &h));
-}
-
-TEST(ToneMap, Curves) {
-    float c[3] = {1, 1, 1};
-    toneMapRgb(ToneMap::Filmic, c);
-    EXPECT_NEAR(c[0], 2.54 / 3.16, 1e-6);  // x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14)
-    float r[3] = {3, 3, 3};                // luminance 3 -> 3/4, hue kept
-    toneMapRgb(ToneMap::Reinhard, r);
-    EXPECT_NEAR(r[0], 0.75, 1e-6);
-    float k[3] = {-1, 0.5f, 7};
-    toneMapRgb(ToneMap::Clamp, k);
-    EXPECT_EQ(k[0], 0.0f);
-    EXPECT_EQ(k[1], 0.5f);
-    EXPECT_EQ(k[2], 1.0f);
-    float big[3] = {1e6f, 20000, 0};  // monotone and bounded
-    toneMapRgb(ToneMap::Filmic, big);
-    EXPECT_LE(big[0], 1.0f);
-    EXPECT_GT(big[0], 0.99f);
 }

@@ -1,10 +1,11 @@
-// batch.h: manifest validation, incremental runs, failure isolation and sharding, on many
+// batch.h: incremental runs, failure isolation and sharding, on many
 // small generated maps covering every layout and option.
-#include <envmap/frontend/manifest.h>
-#include <envmap/tasks/batch.h>
-#include <envmap/core/error.h>
 #include <envmap/analysis/environment.h>
+#include <envmap/core/error.h>
+#include <envmap/frontend/manifest.h>
+#include <envmap/io/face_patterns.h>
 #include <envmap/io/image_io.h>
+#include <envmap/tasks/batch.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -52,15 +53,6 @@ void writeMap(const std::string& path, LayoutKind k, int size,
 
 void writeText(const std::string& path, const std::string& text) {
     std::ofstream(path) << text;
-}
-
-std::string loadError(const std::string& manifest) {
-    try {
-        loadManifest(manifest);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
 }
 
 // A manifest over every target layout and the options of the to-X subcommands.
@@ -113,47 +105,6 @@ void makeInputs(const Scratch& s) {
 }
 
 }  // namespace
-
-TEST(Batch, ManifestErrorsNameTheJobAndTheField) {
-    Scratch s;
-    writeMap(s / "in/a.exr", LayoutKind::LatLong, 8);
-    const std::string in = s / "in/a.exr", m = s / "m.json";
-    struct Case {
-        std::string jobs, expect;
-    } cases[] = {
-        {R"({"input": ")" + in + R"(", "output": "x.exr", "to": "cube", "sizee": 3})",
-         "job 0: sizee: unknown field"},
-        {R"({"input": ")" + in + R"(", "output": "x.exr", "to": "cube", "size": "big"})",
-         "job 0: size: must be an integer"},
-        {R"({"input": ")" + in + R"(", "output": "x.exr", "to": "hexagon"})",
-         "job 0: to: unknown layout 'hexagon'"},
-        {R"({"input": ")" + s / "in/*.hdr" + R"(", "output": "x.exr", "to": "cube"})",
-         "job 0: input: '"},
-        {R"({"input": ")" + in + R"(", "output": "x_{size}.exr", "to": "cube"})",
-         "job 0: output: uses {size}"},
-        {R"({"input": ")" + in + R"(", "output": "x_{face}.exr", "to": "latlong"})",
-         "job 0: output: unknown or misplaced {face}"},
-        {R"({"input": ")" + in + R"(", "output": "x.exr"})", "job 0: to: missing"},
-        {R"({"input": ")" + in + R"(", "output": "x.exr", "to": "cube", "filter": "sinc"})",
-         "job 0: filter: unknown value 'sinc'"},
-        {R"({"input": ")" + in + R"(", "output": "x.exr", "to": "cube"},
-            {"input": ")" +
-             in + R"(", "output": "x.exr", "to": "angular"})",
-         "job 1: output: "},
-        {R"({"input": ")" + s / "in/none.exr" + R"(", "output": "x.exr", "to": "cube"})",
-         "job 0: input: "},
-    };
-    for (const Case& c : cases) {
-        writeText(m, R"({"defaults": {}, "jobs": [)" + c.jobs + "]}");
-        const std::string e = loadError(m);
-        EXPECT_NE(e.find(c.expect), std::string::npos) << "got: " << e << "\nwanted: " << c.expect;
-        EXPECT_EQ(e.rfind(m, 0), 0u) << e;  // the message starts with the manifest's path
-    }
-    writeText(m, R"({"defaults": {"size": -1, "rotate": 5}, "jobs": [{}]})");
-    EXPECT_NE(loadError(m).find("defaults: rotate: must be"), std::string::npos) << loadError(m);
-    writeText(m, "{\"jobs\": [");
-    EXPECT_NE(loadError(m).find("not valid JSON"), std::string::npos);
-}
 
 TEST(Batch, EveryLayoutAndOptionMatchesTheSingleSubcommand) {
     Scratch s;

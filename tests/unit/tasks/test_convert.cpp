@@ -1,7 +1,7 @@
 // convert.h: default sizes, non-finite handling, and one conversion in process.
-#include <envmap/tasks/convert.h>
-#include <envmap/core/error.h>
 #include <envmap/analysis/environment.h>
+#include <envmap/core/error.h>
+#include <envmap/tasks/convert.h>
 #include <envmap/tasks/generate.h>
 #include <gtest/gtest.h>
 
