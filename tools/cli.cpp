@@ -46,8 +46,9 @@ int exitCode(ErrorKind kind) {
         case ErrorKind::Usage:
             return 2;
         case ErrorKind::Input:
-        case ErrorKind::Output:
             return 1;
+        case ErrorKind::Output:
+            return 4;
     }
     return 1;
 }

@@ -42,8 +42,10 @@ void installSignalCleanup();
 // Every write of the CLI registers its temporaries and prints notices on stderr.
 void attach(WriteOptions& write);
 
-// Exit statuses, the CLI's contract (README "Files and failures"): 1 a file could not be
-// read or written, 2 the request itself is wrong; 3 is compare's --fail-above.
+// Exit statuses, the CLI's contract (docs/reliability.md): 1 an input could not be read
+// (skip that file), 2 the request itself is wrong (change the arguments), 4 an output could
+// not be written: a full disk, a missing folder, a file in the way (fix the destination
+// before going on); 3 is compare's --fail-above. batch: 1 when a job failed.
 int exitCode(ErrorKind kind);
 
 // --verbose, --quiet, --json.

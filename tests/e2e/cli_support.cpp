@@ -138,7 +138,7 @@ double toneRmse(const Image& a, const Image& b, const Layout& L, const std::vect
 void expectCleanFailure(const CliRun& r, const WorkDir& w, const std::string& what,
                         size_t filesBefore) {
     EXPECT_FALSE(r.signalled) << what;
-    EXPECT_TRUE(r.code == 1 || r.code == 2) << what << ": exit " << r.code;
+    EXPECT_TRUE(r.code == 1 || r.code == 2 || r.code == 4) << what << ": exit " << r.code;
     EXPECT_EQ(r.err.rfind("envmap: ", 0), 0u) << what << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what << ": one line: " << r.err;
     EXPECT_EQ(w.files().size(), filesBefore) << what << ": left files behind";

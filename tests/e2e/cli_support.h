@@ -57,7 +57,7 @@ double relRmse(const Image& a, const Image& b, const Layout& L,
 double toneRmse(const Image& a, const Image& b, const Layout& L,
                 const std::vector<bool>* mask = nullptr);
 
-// A failed run: exit 1 or 2, one "envmap: " line on stderr, and no file left in `w`
+// A failed run: exit 1, 2 or 4, one "envmap: " line on stderr, and no file left in `w`
 // beyond the `filesBefore` that were there.
 void expectCleanFailure(const CliRun& r, const WorkDir& w, const std::string& what,
                         size_t filesBefore);

@@ -252,12 +252,14 @@ TEST(Cli, BadInputGivesOneLineErrorsAndLeavesNothing) {
                        "unknown layout", n0);
     expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --from cube"), w,
                        "wrong aspect for --from", n0);
-    expectCleanFailure(run("to-cube " + good + " " + w / "no/such/dir/o.exr"), w,
-                       "unwritable output", n0);
+    const CliRun unwritable = run("to-cube " + good + " " + w / "no/such/dir/o.exr");
+    expectCleanFailure(unwritable, w, "unwritable output", n0);
+    EXPECT_EQ(unwritable.code, 4) << "an output that cannot be written";
     expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --size -3"), w, "negative size",
                        n0);
-    expectCleanFailure(run("to-cube " + good + " " + w / "odd.exr"), w,
-                       "existing output without --force", n0);
+    const CliRun existing = run("to-cube " + good + " " + w / "odd.exr");
+    expectCleanFailure(existing, w, "existing output without --force", n0);
+    EXPECT_EQ(existing.code, 4) << "an output in the way";
     expectCleanFailure(run("to-latlong " + w / "odd.exr " + w / "odd.exr --force"), w,
                        "output is the input", n0);
     expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --max-memory 1K"), w,
@@ -473,7 +475,7 @@ TEST(Cli, IrradianceOfAConstantSkyIsItsRadiance) {
 
     EXPECT_EQ(run("irradiance " + w / "constant.exr" + " --order 7").code, 2);
     const CliRun again = run("irradiance " + w / "constant.exr" + " -o " + w / "irr.exr");
-    EXPECT_EQ(again.code, 1);
+    EXPECT_EQ(again.code, 4);
     EXPECT_NE(again.err.find("exists (use --force to replace it)"), std::string::npos) << again.err;
 }
 
@@ -506,5 +508,5 @@ TEST(Cli, PrefilterWritesOneTaggedFilePerLevel) {
     const Image lut = readImage(w / "lut.exr");
     EXPECT_EQ(lut.width, 32);
     EXPECT_NEAR(lut.at(31, 0)[0] + lut.at(31, 0)[1], 1.0, 0.03);  // smooth, head-on
-    EXPECT_EQ(run("brdf-lut " + w / "lut.exr").code, 1);          // exists, no --force
+    EXPECT_EQ(run("brdf-lut " + w / "lut.exr").code, 4);          // exists, no --force
 }

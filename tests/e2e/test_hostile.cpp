@@ -304,7 +304,7 @@ TEST(Hostile, FullDiskGivesOneLineErrorAndNoPartialFile) {
         GTEST_SKIP() << "cannot mount tmpfs: " << std::strerror(errno);
     CliRun r = run("to-latlong " + sample("sky_latlong.exr") + " " + mnt +
                    "/out.exr --width 1024 --format float --compression none");
-    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_EQ(r.code, 4) << r.err;
     EXPECT_EQ(r.err.rfind("envmap: ", 0), 0u) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_TRUE(fs::is_empty(mnt)) << "left a partial file";
@@ -316,7 +316,7 @@ TEST(Hostile, OutputIntoAFileOrMissingFolderFails) {
     std::ofstream(w / "plain.txt") << "x";
     for (const std::string& out : {w / "plain.txt/out.exr", w / "missing/out.exr"}) {
         CliRun r = run("to-cube " + sample("sky_latlong.exr") + " " + out + " --size 8");
-        EXPECT_EQ(r.code, 1) << r.err;
+        EXPECT_EQ(r.code, 4) << r.err;
         EXPECT_NE(r.err.find(out), std::string::npos) << r.err;
     }
 }

@@ -89,7 +89,7 @@ TEST(OutputsSafe, AFullDiskNeverReplacesAGoodFileInAnyFormat) {
         const std::string path = disk.dir + "/" + o.name;
         const std::string before = bytesOf(path);
         const CliRun r = run("to-latlong " + in + " " + path + " " + o.bigArgs + " --force");
-        expectOneLineError(r, 1, path, o.name);
+        expectOneLineError(r, 4, path, o.name);
         EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
         EXPECT_EQ(bytesOf(path), before) << o.name << ": the good file changed";
     }
@@ -98,7 +98,7 @@ TEST(OutputsSafe, AFullDiskNeverReplacesAGoodFileInAnyFormat) {
     // A chain of levels: no level is left behind, and the error names one.
     const CliRun p =
         run("prefilter " + in + " " + quote(disk.dir + "/p{level}.png") + " --size 256");
-    EXPECT_EQ(p.code, 1) << p.err;
+    EXPECT_EQ(p.code, 4) << p.err;
     EXPECT_NE(p.err.find("No space left on device"), std::string::npos) << p.err;
     for (const auto& e : fs::directory_iterator(disk.dir))
         EXPECT_EQ(e.path().filename().string().rfind("p", 0), std::string::npos)
@@ -186,7 +186,7 @@ TEST(OutputsSafe, BatchReplacesOnlyWhatItMadeAndNeverAnInput) {
         EXPECT_FALSE(fs::exists(w / "out.exr")) << "the jobs ran before the refusal";
     }
     // A report into a missing folder is refused before the first job.
-    expectOneLineError(run("batch " + m + " --report " + w / "missing/r.json"), 1,
+    expectOneLineError(run("batch " + m + " --report " + w / "missing/r.json"), 4,
                        "folder " + w / "missing" + " does not exist", "report folder");
     EXPECT_FALSE(fs::exists(w / "out.exr")) << "the jobs ran before the refusal";
     EXPECT_EQ(bytesOf(m), sm);
@@ -225,7 +225,7 @@ TEST(OutputsSafe, OfTwoWritersOfANewOutputExactlyOneSucceeds) {
         const int p2 = spawnEnvmap(
             {"to-latlong", sample("sky_latlong.exr"), out, "--width", "256", "--exposure", "1"});
         const int s1 = waitExit(p1), s2 = waitExit(p2);
-        EXPECT_TRUE((s1 == 0 && s2 == 1) || (s1 == 1 && s2 == 0))
+        EXPECT_TRUE((s1 == 0 && s2 == 4) || (s1 == 4 && s2 == 0))
             << "round " << round << ": exits " << s1 << " and " << s2;
         EXPECT_TRUE(fs::exists(out));
     }
