@@ -133,55 +133,15 @@ std::string csv(Vec3 v) {
     return s;
 }
 
-const char* kBlenderScript = R"PY(
-import bpy, math, sys
-from mathutils import Vector
-env, out = sys.argv[sys.argv.index("--") + 1:][:2]
-scene = bpy.context.scene
-for o in list(scene.objects):
-    bpy.data.objects.remove(o)
-world = bpy.data.worlds.new("env"); scene.world = world; world.use_nodes = True
-nt = world.node_tree; nt.nodes.clear()
-tex = nt.nodes.new("ShaderNodeTexEnvironment"); tex.image = bpy.data.images.load(env)
-tex.image.colorspace_settings.name = "Non-Color"; tex.interpolation = "Closest"
-bg = nt.nodes.new("ShaderNodeBackground"); wo = nt.nodes.new("ShaderNodeOutputWorld")
-nt.links.new(tex.outputs[0], bg.inputs[0]); nt.links.new(bg.outputs[0], wo.inputs[0])
-c = scene.cycles
-scene.render.engine = "CYCLES"; c.device = "CPU"; c.samples = 1; c.use_denoising = False
-c.pixel_filter_type = "BOX"; c.filter_width = 0.01; c.blur_glossy = 0
-c.sample_clamp_direct = 0; c.sample_clamp_indirect = 0; c.max_bounces = 4; c.glossy_bounces = 4
-scene.view_settings.view_transform = "Raw"; scene.view_settings.look = "None"
-scene.render.image_settings.file_format = "OPEN_EXR"; scene.render.image_settings.color_depth = "32"
-scene.render.resolution_percentage = 100
-cam = bpy.data.objects.new("cam", bpy.data.cameras.new("cam")); scene.collection.objects.link(cam)
-scene.camera = cam; cam.data.sensor_fit = "HORIZONTAL"
-def shoot(name, eye, target, w, h, fov=None, ortho=None):
-    cam.location = Vector(eye)
-    cam.rotation_euler = (Vector(target) - Vector(eye)).to_track_quat("-Z", "Y").to_euler()
-    if ortho: cam.data.type = "ORTHO"; cam.data.ortho_scale = ortho
-    else: cam.data.type = "PERSP"; cam.data.angle = math.radians(fov)
-    scene.render.resolution_x = w; scene.render.resolution_y = h
-    scene.render.filepath = out + "/" + name; bpy.ops.render.render(write_still=True)
-shoot("view.exr", (0, 0, 0), (1, 2, 0.5), 96, 64, fov=90)
-bpy.ops.mesh.primitive_uv_sphere_add(segments=256, ring_count=128, radius=1)
-ball = bpy.context.active_object; bpy.ops.object.shade_smooth()
-mat = bpy.data.materials.new("mirror"); mat.use_nodes = True; mt = mat.node_tree; mt.nodes.clear()
-g = mt.nodes.new("ShaderNodeBsdfGlossy"); g.inputs["Roughness"].default_value = 0
-g.inputs["Color"].default_value = (1, 1, 1, 1)
-mo = mt.nodes.new("ShaderNodeOutputMaterial"); mt.links.new(g.outputs[0], mo.inputs[0])
-ball.data.materials.append(mat)
-shoot("ball.exr", (50, 0, 0), (0, 0, 0), 64, 64, ortho=2.0)
-shoot("sphere.exr", (3, -2, 1.5), (0, 0, 0), 96, 96, fov=40)
-)PY";
-
 struct BlenderRenders {
     Image view, ball, sphere;
 };
 
+// Blender's renders of the map `coord` (scripts/blender_views.py, mode test).
 BlenderRenders renderInBlender(const WorkDir& w, const std::string& coord) {
-    { std::ofstream(w / "scene.py") << kBlenderScript; }
-    const std::string cmd = "blender -b --factory-startup --python " + quote(w / "scene.py") +
-                            " -- " + quote(coord) + " " + quote(w.path.string());
+    const std::string script = std::string(ENVMAP_SOURCE_DIR) + "/scripts/blender_views.py";
+    const std::string cmd = "blender -b --factory-startup --python " + quote(script) + " -- test " +
+                            quote(coord) + " " + quote(w.path.string());
     EXPECT_EQ(shell(cmd), 0) << cmd;
     return {readImage(w / "view.exr"), readImage(w / "ball.exr"), readImage(w / "sphere.exr")};
 }
