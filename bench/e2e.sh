@@ -42,7 +42,7 @@ measure "envmap to-cube ... --filter bilinear" "$envmap" to-cube "$work/ll4096.e
 measure "envmap to-latlong cube 1024 -> 4096x2048 (area)" "$envmap" to-latlong "$work/cube1024.exr" "$work/out.exr" --width 4096 --format float
 measure "envmap to-cube angular 1000 -> 1024 faces (area)" "$envmap" to-cube "$work/probe1000.exr" "$work/out_{face}.exr" --size 1024 --arrangement faces --format float
 printf 'ratio envmap to-cube / oiiotool copy: %.2f\n' "$(echo "$cube / $floor" | bc -l)"
-# Image-based lighting (issue 16's target: at most 1.5 s): the GGX chain of a 256-px cube
+# Image-based lighting (target: at most 1.5 s): the GGX chain of a 256-px cube
 # (9 levels) into one KTX2 file, plus 9 SH coefficients; then each alone.
 measure "envmap prefilter 4096x2048 -> 256 cube chain KTX2 + --sh" "$envmap" prefilter "$work/ll4096.exr" "$work/out.ktx2" --size 256 --sh "$work/out_sh.json"
 measure "envmap irradiance 4096x2048 (9 SH, full resolution)" "$envmap" irradiance "$work/ll4096.exr" --json "$work/out_sh.json"
@@ -52,7 +52,7 @@ measure "envmap to-cube 4096x2048 -> 256 KTX2 with mips" "$envmap" to-cube "$wor
 measure "envmap to-cube 4096x2048 -> 256 faces (exact area, 16x)" "$envmap" to-cube "$work/ll4096.exr" "$work/out_{face}.exr" --size 256 --arrangement faces --format float
 measure "envmap to-cube 4096x2048 -> 256 faces --filter fast" "$envmap" to-cube "$work/ll4096.exr" "$work/out_{face}.exr" --size 256 --arrangement faces --format float --filter fast
 
-# Extreme minification (issue 15's target: at most the read plus 50%): a 16384x8192 float
+# Extreme minification (target: at most the read plus 50%): a 16384x8192 float
 # lat-long (1.6 GB of pixels, 455 MB of zip EXR) to a 256-px cube. Slow to set up (the
 # input is generated, 25 s), so only with ENVMAP_BENCH_16K=1. Prints envmap's own split.
 if [[ "${ENVMAP_BENCH_16K:-0}" == 1 ]]; then

@@ -121,11 +121,15 @@ else
     echo "fresh-machine-check: base made in $((SECONDS - t)) s"
 fi
 
-# The test command runs every test but the core layer's (label core): those need nothing
-# the machine installs, only the compiler (tests/unit/core/core_alone.cpp links the layer
-# alone), and are the suite's heaviest part; .ci/run has run them on the host beside this.
+# The test command builds everything and runs every test that can see what the machine
+# installed: the io, render, analysis, tasks and frontend unit tests (OpenImageIO's plugins,
+# fonts, OpenColorIO) and every test of another program (peers, engine, slurm, install).
+# It leaves the core layer's tests (label core: nothing but the compiler, as
+# tests/unit/core/core_alone.cpp shows by linking the layer alone) and the e2e tests (label
+# e2e: the CLI the build made, on files the tests make) to the host's run of the same
+# suite in .ci/run: they are three quarters of its time and cannot show a missing package.
 # --all-tests runs them here too.
-ctest_args="-LE ^core\$"
+ctest_args="-LE ^(core|e2e)\$"
 ((all_tests)) && ctest_args=""
 
 # One machine per command: each must stand alone on a new machine.

@@ -6,7 +6,12 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 build="$root/build-asan"
 # shellcheck source=scripts/generator.sh
 source "$root/scripts/generator.sh"
-cmake -S "$root" -B "$build" $(cmake_generator "$build") -DCMAKE_BUILD_TYPE=RelWithDebInfo -DENVMAP_SANITIZE=ON -DENVMAP_BUILD_BENCH=OFF >/dev/null
+# -O1 -g1, as the AddressSanitizer manual advises (-O1 for speed with accurate reports; -g1:
+# line tables for the reports' stacks, without the full debug information that made the
+# build of some 40 test programs and their links take 17 minutes on the 2-core machine).
+cmake -S "$root" -B "$build" $(cmake_generator "$build") -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DENVMAP_SANITIZE=ON \
+    -DENVMAP_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" -j "$(nproc)"
 cd "$build"
 # The resampler's every-pair sweeps (test_resample, one test per source layout) run here for
@@ -20,7 +25,12 @@ cd "$build"
 # time is the test's own brute-force reference (up to 384 x 384 points per texel), and the
 # resampler's paths they take (the scatter from a lat-long, the gather at 2x and 1:1) are
 # those the every-pair sweeps above take under the sanitizers.
+# So are the tests against other programs (labels peers, engine, slurm) and the install
+# test: what they check is the other program's agreement (Blender, ffmpeg, three.js, a
+# scheduler, CMake), and the envmap commands they run are the conversions, renders and
+# batches the e2e tests run here under the sanitizers; the install test builds a consumer,
+# which sanitized static libraries would need sanitized too.
 ENVMAP_REQUIRE_PEERS=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --output-on-failure -j "$(nproc)" \
+    ctest --output-on-failure -j "$(nproc)" -LE '^(peers|engine|slurm|install)$' \
     -E 'EverySource/.*/src(0|2|9)_|/ExactScatterFloor\.|/ExactGatherFloor\.|/ResampleMinification\.|/ExactGatherConvergence\.'
 

@@ -16,9 +16,8 @@ target_precompile_headers(envmap_test_support PRIVATE
   <string> <vector>)
 
 # Labels (one per test; gtest_discover_tests takes no lists): a unit test's layer (core, io,
-# render, analysis, tasks, frontend), then e2e, peers, engine, slurm, install, layering. The core layer's tests need nothing but the compiler (test_core_alone shows
-# the layer links alone), so the fresh-machine check leaves them to the host's run
-# (scripts/fresh-machine-check.sh, ENVMAP_CTEST_ARGS).
+# render, analysis, tasks, frontend), then e2e, peers, engine, slurm, install, layering.
+# scripts/fresh-machine-check.sh and scripts/test-sanitize.sh select by them.
 # Every Release test takes under 60 s on the 2-core machine, quiet; the bound leaves room
 # for two CPU-bound processes beside the suite. Sanitized code runs several times slower.
 if(ENVMAP_SANITIZE)

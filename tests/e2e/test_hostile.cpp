@@ -323,7 +323,8 @@ TEST(Hostile, OutputIntoAFileOrMissingFolderFails) {
 
 namespace {
 
-std::string turn3(const std::string& name) {
+// A hostile input kept in ../shared (its bad-input/turn3/ folder).
+std::string reproducer(const std::string& name) {
     return test::sharedPath("bad-input/turn3/" + name);
 }
 
@@ -351,10 +352,10 @@ TEST(Hostile, HostileManifestsAreRefusedWithOneLine) {
     const std::string in = sample("sky_latlong.exr");
     // Nested 100,000 deep: serialising the value into an error message would overflow the
     // stack.
-    expectBoundedError(run("batch " + turn3("deep-nesting-segv.json")), "nested more than",
+    expectBoundedError(run("batch " + reproducer("deep-nesting-segv.json")), "nested more than",
                        "deep nesting");
     // 100,000 threads: more than a process may start.
-    expectBoundedError(run("batch " + turn3("threads-100000-abort.json")), "threads",
+    expectBoundedError(run("batch " + reproducer("threads-100000-abort.json")), "threads",
                        "100000 threads");
     auto manifest = [&](const std::string& name, const std::string& text) {
         std::ofstream(w / name) << text;
@@ -415,9 +416,9 @@ TEST(Hostile, MeshesCannotHangReadForeverOrBeQuadratic) {
                    " " + extra);
     };
     // mtllib naming a FIFO (blocked for ever), /dev/urandom (read for ever), /dev/zero.
-    fs::copy_file(turn3("obj-mtllib-fifo.obj"), w / "fifo.obj");
+    fs::copy_file(reproducer("obj-mtllib-fifo.obj"), w / "fifo.obj");
     ASSERT_EQ(::mkfifo((w / "fifo.mtl").c_str(), 0644), 0);
-    fs::copy_file(turn3("obj-mtllib-urandom.obj"), w / "urandom.obj");
+    fs::copy_file(reproducer("obj-mtllib-urandom.obj"), w / "urandom.obj");
     for (const std::string& mesh : {w / "fifo.obj", w / "urandom.obj"}) {
         const CliRun r = render(mesh, "--force");
         EXPECT_EQ(r.code, 0) << mesh << ": " << r.err;
@@ -428,7 +429,7 @@ TEST(Hostile, MeshesCannotHangReadForeverOrBeQuadratic) {
     expectBoundedError(render(w / "fifo.mtl"), "not a regular file", "a FIFO as the mesh");
     expectBoundedError(render("/dev/zero"), "not a regular file", "/dev/zero as the mesh");
     // One face of 100,000 corners: triangulation is quadratic in them (about a minute).
-    expectBoundedError(render(turn3("obj-polygon-100k.obj")), "more than 4096 corners",
+    expectBoundedError(render(reproducer("obj-polygon-100k.obj")), "more than 4096 corners",
                        "100k corners");
     // Numbers tinyobjloader would read as other values.
     const std::pair<const char*, const char*> bad[] = {
@@ -457,8 +458,8 @@ TEST(Hostile, TruncatedFilesThatDecodersFillAreRefused) {
     REQUIRE_SHARED();
     WorkDir w;
     for (const char* name : {"jpg-trunc-53139.jpg", "tif-real-half.tif"}) {
-        expectBoundedError(run("info " + turn3(name)), "corrupt or truncated", name);
-        expectBoundedError(run("to-cube " + turn3(name) + " " + w / "o.exr --size 8"),
+        expectBoundedError(run("info " + reproducer(name)), "corrupt or truncated", name);
+        expectBoundedError(run("to-cube " + reproducer(name) + " " + w / "o.exr --size 8"),
                            "corrupt or truncated", name);
     }
     EXPECT_TRUE(w.files().empty());
@@ -468,7 +469,7 @@ TEST(Hostile, TheMemoryBudgetIsCheckedBeforeAnyDecode) {
     REQUIRE_SHARED();
     WorkDir w;
     // 1.5 MB that decodes to 3 GB as float: refused from its header, before any decode.
-    const std::string bomb = turn3("png-bomb-20000x10000-rgba16.png");
+    const std::string bomb = reproducer("png-bomb-20000x10000-rgba16.png");
     expectBoundedError(run("to-cube " + bomb + " " + w / "o.exr --max-memory 512M"),
                        "over the memory budget of 512 MiB", "to-cube", 2.0);
     expectBoundedError(run("info " + bomb + " --max-memory 512M"),
@@ -483,7 +484,7 @@ TEST(Hostile, TheMemoryBudgetIsCheckedBeforeAnyDecode) {
 TEST(Hostile, TextFromFilesNeverReachesTheTerminalRaw) {
     REQUIRE_SHARED();
     // An attribute name holding ESC ] 0 ; (set the title), BEL, ESC [ 2 J (clear).
-    const CliRun r = run("info " + turn3("exr-escape-inject.exr"));
+    const CliRun r = run("info " + reproducer("exr-escape-inject.exr"));
     expectBoundedError(r, "\\x1b]0;PWNED", "escape injection");
 }
 
