@@ -176,6 +176,13 @@ inline double maxAbsDeviation(const Image& img, const Layout& L, double target) 
     return worst;
 }
 
+// The exact filter's options.
+inline ResampleOptions exactFilter() {
+    ResampleOptions o;
+    o.filter = Filter::Exact;
+    return o;
+}
+
 }  // namespace envmap::resample_test
 
 // One test per source layout of comparableSpecs() (its index and name in the test's name).

@@ -13,14 +13,6 @@ using namespace envmap;
 using namespace envmap::resample_test;
 using resampling::Path;
 
-namespace {
-ResampleOptions exactFilter() {
-    ResampleOptions o;
-    o.filter = Filter::Exact;
-    return o;
-}
-}  // namespace
-
 TEST(ExactGather, TheAreaFilterMagnifiedIsNoWorseThanBilinear) {
     // Magnifying, the area filter gathers over the limited piecewise-linear reconstruction:
     // on smooth lobes magnified 4x it must be no worse than bilinear point sampling

@@ -18,12 +18,6 @@ using resampling::TexelMap;
 
 namespace {
 
-ResampleOptions exactFilter() {
-    ResampleOptions o;
-    o.filter = Filter::Exact;
-    return o;
-}
-
 // The signed permutation M (one of the cube's 48) taking direction a to b, found by trying
 // them all; false if none does to 1e-9.
 bool signedPermutation(Vec3 a, Vec3 b, Mat3* out) {
