@@ -25,39 +25,42 @@ class ResampleEveryPair : public EverySource {};
 
 TEST_P(ResampleEveryPair, MatchesExactTexelAverages) {
     // Tolerances sit 2-3x above what this implementation measures (printed below); the
-    // flux bound is the 0.1% the resampler promises for band-limited inputs.
-    std::vector<Case> cases = {
+    // flux bound is the 0.1% the resampler promises for band-limited inputs. The four
+    // environments travel side by side, three channels each, in one resample per pair.
+    const std::vector<Case> cases = {
         {"constant", constantEnv(), 1e-6, 1e-6},
         {"linear", linearEnv(), 1.5e-3, 1e-3},
         {"sh2", shEnv(), 1.5e-3, 1e-3},
         {"vmf", vmfEnv(), 3e-2, 1e-3}};  // worst: mirror-ball source, lobe near its -Z rim
-    const auto specs = comparableSpecs();
+    std::vector<Environment> envs;
+    for (const Case& cs : cases) envs.push_back(cs.env);
+    const Environment all = sideBySide(envs);
     const LayoutSpec ss = source();
-    for (auto& cs : cases) {
-        double worst = 0, worstFlux = 0;
-        std::string worstPair;
-        {
-            auto from = makeLayout(ss);
-            Image src = rasterize(cs.env, *from, 4);
-            for (const LayoutSpec& ds : specs) {
-                auto to = makeLayout(ds);
-                ResampleResult r = resample(src, *from, *to);
-                Image ref = rasterize(cs.env, *to, 4);
-                double e = relRmse(r.image, ref, *to);
-                EXPECT_LT(e, cs.tolerance)
-                    << cs.name << ": " << ss.describe() << " -> " << ds.describe();
-                EXPECT_LT(r.relativeFluxDifference, cs.fluxTolerance)
-                    << cs.name << ": " << ss.describe() << " -> " << ds.describe();
-                if (e > worst) {
-                    worst = e;
-                    worstPair = ss.describe() + " -> " + ds.describe();
-                }
-                worstFlux = std::max(worstFlux, r.relativeFluxDifference);
-            }
+    auto from = makeLayout(ss);
+    const Image src = rasterize(all, *from, 4);
+    std::vector<double> worst(cases.size()), worstFlux(cases.size());
+    std::vector<std::string> worstPair(cases.size());
+    for (const LayoutSpec& ds : comparableSpecs()) {
+        auto to = makeLayout(ds);
+        const ResampleResult r = resample(src, *from, *to);
+        const Image ref = rasterize(all, *to, 4);
+        for (size_t k = 0; k < cases.size(); ++k) {
+            const Case& cs = cases[k];
+            const int first = 3 * static_cast<int>(k);
+            const double e = relRmse(channelsOf(r.image, first, 3), channelsOf(ref, first, 3), *to);
+            const double flux =
+                relativeFluxDifference({r.fluxIn.begin() + first, r.fluxIn.begin() + first + 3},
+                                       {r.fluxOut.begin() + first, r.fluxOut.begin() + first + 3});
+            const std::string pair = ss.describe() + " -> " + ds.describe();
+            EXPECT_LT(e, cs.tolerance) << cs.name << ": " << pair;
+            EXPECT_LT(flux, cs.fluxTolerance) << cs.name << ": " << pair;
+            if (e > worst[k]) worst[k] = e, worstPair[k] = pair;
+            worstFlux[k] = std::max(worstFlux[k], flux);
         }
-        std::printf("[resample] %-8s worst rel. RMSE %.2e (%s), worst flux diff %.2e\n", cs.name,
-                    worst, worstPair.c_str(), worstFlux);
     }
+    for (size_t k = 0; k < cases.size(); ++k)
+        std::printf("[resample] %-8s worst rel. RMSE %.2e (%s), worst flux diff %.2e\n",
+                    cases[k].name, worst[k], worstPair[k].c_str(), worstFlux[k]);
 }
 ENVMAP_FOR_EVERY_SOURCE(ResampleEveryPair);
 

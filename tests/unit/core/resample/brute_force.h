@@ -78,46 +78,76 @@ inline Image bruteForceBox(const Image& src, const Layout& from, const Layout& t
 // differences of the 4 neighbours in the same chart, not partial, across the lat-long seam),
 // scaled so that the texel's corners stay within the range of it and its neighbours, the
 // gradient term weighted by the texel's mean area element over the local one (so that it
-// integrates to zero over the texel's solid angle). Partial texels are constant.
-inline float linearAt(const Image& src, const Layout& L, Vec2 p, int c) {
-    const int w = L.width(), h = L.height();
-    const int i = std::clamp(int(std::floor(p.x)), 0, w - 1);
-    const int j = std::clamp(int(std::floor(p.y)), 0, h - 1);
-    const double v = src.at(i, j)[c];
-    if (L.texelPartial(i, j)) return float(v);
-    const bool wraps = L.spec().kind == LayoutKind::LatLong && !L.spec().edgeSampled();
-    const int ch = L.chart({i + 0.5, j + 0.5});
-    auto at = [&](int x, int y, double* out) {
-        if (wraps) x = (x + w) % w;
-        if (x < 0 || y < 0 || x >= w || y >= h) return false;
-        if (L.chart({x + 0.5, y + 0.5}) != ch || L.texelPartial(x, y)) return false;
-        *out = src.at(x, y)[c];
-        return true;
-    };
-    double n[4] = {};
-    const bool has[4] = {at(i - 1, j, &n[0]), at(i + 1, j, &n[1]), at(i, j - 1, &n[2]),
-                         at(i, j + 1, &n[3])};
-    double lo = v, hi = v, g[2];
-    for (int a = 0; a < 2; ++a) {
-        const bool m = has[2 * a], q = has[2 * a + 1];
-        g[a] = m && q ? 0.5 * (n[2 * a + 1] - n[2 * a])
-               : q    ? n[2 * a + 1] - v
-               : m    ? v - n[2 * a]
-                      : 0;
+// integrates to zero over the texel's solid angle). Partial texels are constant. The
+// per-texel terms are tabulated once; each sample point then costs one area element.
+class LinearSource {
+  public:
+    LinearSource(const Image& src, const Layout& L)
+        : L_(L), nc_(src.channels), terms_(static_cast<size_t>(L.width()) * L.height() * nc_) {
+        const int w = L.width(), h = L.height();
+        const bool wraps = L.spec().kind == LayoutKind::LatLong && !L.spec().edgeSampled();
+        for (int j = 0; j < h; ++j)
+            for (int i = 0; i < w; ++i) {
+                const bool partial = L.texelPartial(i, j);
+                const int ch = L.chart({i + 0.5, j + 0.5});
+                const double omega = L.texelSolidAngle(i, j);
+                for (int c = 0; c < nc_; ++c) {
+                    Term& t = terms_[(static_cast<size_t>(j) * w + i) * nc_ + c];
+                    t.v = src.at(i, j)[c];
+                    t.omega = omega;
+                    if (partial) continue;
+                    auto at = [&](int x, int y, double* out) {
+                        if (wraps) x = (x + w) % w;
+                        if (x < 0 || y < 0 || x >= w || y >= h) return false;
+                        if (L.chart({x + 0.5, y + 0.5}) != ch || L.texelPartial(x, y)) return false;
+                        *out = src.at(x, y)[c];
+                        return true;
+                    };
+                    double n[4] = {};
+                    const bool has[4] = {at(i - 1, j, &n[0]), at(i + 1, j, &n[1]),
+                                         at(i, j - 1, &n[2]), at(i, j + 1, &n[3])};
+                    double lo = t.v, hi = t.v, g[2];
+                    for (int a = 0; a < 2; ++a) {
+                        const bool m = has[2 * a], q = has[2 * a + 1];
+                        g[a] = m && q ? 0.5 * (n[2 * a + 1] - n[2 * a])
+                               : q    ? n[2 * a + 1] - t.v
+                               : m    ? t.v - n[2 * a]
+                                      : 0;
+                    }
+                    for (int k = 0; k < 4; ++k)
+                        if (has[k]) lo = std::min(lo, n[k]), hi = std::max(hi, n[k]);
+                    const double ext = 0.5 * (std::abs(g[0]) + std::abs(g[1]));
+                    const double phi =
+                        ext > 0 ? std::min({1.0, (hi - t.v) / ext, (t.v - lo) / ext}) : 0.0;
+                    t.gx = phi * g[0], t.gy = phi * g[1];
+                }
+            }
     }
-    for (int k = 0; k < 4; ++k)
-        if (has[k]) lo = std::min(lo, n[k]), hi = std::max(hi, n[k]);
-    const double ext = 0.5 * (std::abs(g[0]) + std::abs(g[1]));
-    const double phi = ext > 0 ? std::min({1.0, (hi - v) / ext, (v - lo) / ext}) : 0.0;
-    const double density = L.texelSolidAngle(i, j) / L.areaElement(p);
-    return float(v + density * phi * (g[0] * (p.x - i - 0.5) + g[1] * (p.y - j - 0.5)));
-}
+    // The reconstruction's values at source position p.
+    void operator()(Vec2 p, float* v) const {
+        const int i = std::clamp(int(std::floor(p.x)), 0, L_.width() - 1);
+        const int j = std::clamp(int(std::floor(p.y)), 0, L_.height() - 1);
+        const Term* t = &terms_[(static_cast<size_t>(j) * L_.width() + i) * nc_];
+        bool sloped = false;  // (a partial texel's area element can be 0)
+        for (int c = 0; c < nc_; ++c) sloped = sloped || t[c].gx != 0 || t[c].gy != 0;
+        const double density = sloped ? t->omega / L_.areaElement(p) : 0;
+        for (int c = 0; c < nc_; ++c, ++t)
+            v[c] = float(t->v + density * (t->gx * (p.x - i - 0.5) + t->gy * (p.y - j - 0.5)));
+    }
 
-// The limited piecewise-linear source (linearAt): what the gather integrates.
+  private:
+    struct Term {
+        double v = 0, gx = 0, gy = 0, omega = 0;
+    };
+    const Layout& L_;
+    int nc_;
+    std::vector<Term> terms_;
+};
+
+// The limited piecewise-linear source (LinearSource): what the gather integrates.
 inline Image bruteForceLinear(const Image& src, const Layout& from, const Layout& to, int n) {
-    return bruteForce(src, from, to, n, 0, HUGE_VALF, [&](Vec2 p, float* v) {
-        for (int c = 0; c < src.channels; ++c) v[c] = linearAt(src, from, p, c);
-    });
+    const LinearSource linear(src, from);
+    return bruteForce(src, from, to, n, 0, HUGE_VALF, linear);
 }
 
 struct FloorRatio {

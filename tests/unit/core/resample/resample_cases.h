@@ -7,6 +7,7 @@
 #include <envmap/core/resample.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <random>
@@ -68,6 +69,32 @@ inline Environment sunEnv() {
     return e;
 }
 
+// Smooth environments side by side, as one environment of all their channels: one
+// resample carries them all, and each comes out as it would alone (the resampler weighs
+// every channel of a texel with the same footprint, and rasterize every channel of a sample
+// with the same weight).
+inline Environment sideBySide(const std::vector<Environment>& envs) {
+    Environment all;
+    all.channels = 0;
+    for (const Environment& e : envs) {
+        EXPECT_TRUE(e.discs.empty());
+        all.channels += e.channels;
+    }
+    all.smooth = [envs](Vec3 d, float* o) {
+        for (const Environment& e : envs) e.smooth(d, o), o += e.channels;
+    };
+    return all;
+}
+
+// Channels [first, first + count) of `img`.
+inline Image channelsOf(const Image& img, int first, int count) {
+    Image out(img.width, img.height, count);
+    for (int j = 0; j < img.height; ++j)
+        for (int i = 0; i < img.width; ++i)
+            std::copy(img.at(i, j) + first, img.at(i, j) + first + count, out.at(i, j));
+    return out;
+}
+
 // Solid-angle-weighted relative RMSE of `a` against `ref` over the valid texels.
 inline double relRmse(const Image& a, const Image& ref, const Layout& L) {
     double num = 0, den = 0;
@@ -124,7 +151,6 @@ inline std::string sourceName(const ::testing::TestParamInfo<int>& info) {
 }
 
 // Analytic environments for the floor tests, pointwise so that rasterize's quadrature
-// gives their exact texel averages to its sampling accuracy.
 // gives their exact texel averages to its sampling accuracy.
 inline Environment brightDisc() {  // a 1.5-degree disc of radiance 3000 over a soft gradient
     Environment e;

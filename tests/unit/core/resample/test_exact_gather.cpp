@@ -138,7 +138,7 @@ class ExactGatherConvergence : public ::testing::TestWithParam<int> {};
 
 TEST_P(ExactGatherConvergence, ToABruteForceIntegralOfTheSourceTexels) {
     // As the scatter's test, at 4x, 2x and 1:1, against a brute force of the same limited
-    // piecewise-linear reconstruction (linearAt).
+    // piecewise-linear reconstruction (LinearSource).
     {
         const Pair pr = gatherConvergencePairs()[static_cast<size_t>(GetParam())];
         auto from = makeLayout(pr.from), to = makeLayout(pr.to);
