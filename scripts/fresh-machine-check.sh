@@ -1,29 +1,30 @@
 #!/usr/bin/env bash
 # Runs the README's two quick-start commands, read from README.md as written there, each
 # in its own throwaway minimal Debian 12 (debootstrap --variant=minbase bookworm) that
-# holds nothing but a fresh clone of this repository's HEAD: what a newcomer's machine
+# holds nothing but a fresh clone of this repository's HEAD (and, read-only, the shared
+# test material beside the project root when there is one): what a newcomer's machine
 # sees. Packages the developers' machines happen to have cannot hide a missing install
-# step here.
+# step here. The test command runs the whole suite there.
 #
-#   fresh-machine-check.sh [--no-cache] [--all-tests] [--keep-log DIR]
+#   fresh-machine-check.sh [--no-cache] [--quick-only] [--keep-log DIR]
 #
 # The debootstrap base is cached as a tarball in $ENVMAP_FRESH_CACHE (default
 # /var/cache/envmap-fresh) and reused; --no-cache builds it from nothing (and refreshes
 # the cache). The mirror and the apt sources are the host's own Debian entries. Needs
-# root (chroot); mounts only /proc and /sys (with its cgroup mounts, as a booted machine has
-# them) in each chroot and unmounts everything under its work folder before deleting it,
+# root (chroot); mounts only /proc, /sys (with its cgroup mounts, as a booted machine has
+# them) and the shared material in each chroot and unmounts everything under its work folder before deleting it,
 # never deleting across a mount point.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 use_cache=1
-all_tests=0
+quick_only=0
 logdir=""
 while (($#)); do
     case "$1" in
         --no-cache) use_cache=0 ;;
-        --all-tests) all_tests=1 ;;
+        --quick-only) quick_only=1 ;;
         --keep-log) logdir="$2"; shift ;;
-        *) echo "usage: $0 [--no-cache] [--all-tests] [--keep-log DIR]" >&2; exit 2 ;;
+        *) echo "usage: $0 [--no-cache] [--quick-only] [--keep-log DIR]" >&2; exit 2 ;;
     esac
     shift
 done
@@ -87,9 +88,11 @@ stop_chroot() {  # kill what still runs inside the chroot $1, then unmount under
         umount "$m" 2>/dev/null || umount -l "$m"
     done
 }
+pids=()
 cleanup() {
     local status=$?
-    local d
+    local d pid
+    for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
     for d in "$work"/machine-*; do
         [[ -d "$d" ]] && stop_chroot "$d"
     done
@@ -121,26 +124,16 @@ else
     echo "fresh-machine-check: base made in $((SECONDS - t)) s"
 fi
 
-# The test command builds everything and runs every test that can see what the machine
-# installed: the io, render, analysis, tasks and frontend unit tests (OpenImageIO's plugins,
-# fonts, OpenColorIO) and every test of another program (peers, engine, slurm, install).
-# It leaves the core layer's tests (label core: nothing but the compiler, as
-# tests/unit/core/core_alone.cpp shows by linking the layer alone) and the e2e tests (label
-# e2e: the CLI the build made, on files the tests make) to the host's run of the same
-# suite in .ci/run: they are three quarters of its time and cannot show a missing package.
-# --all-tests runs them here too.
-ctest_args="-LE ^(core|e2e)\$"
-((all_tests)) && ctest_args=""
-
-# One machine per command: each must stand alone on a new machine.
-failed=0
-for i in "${!commands[@]}"; do
-    cmd="${commands[$i]}"
-    dir="$work/machine-$i"
+# One machine per command, both at once: each must stand alone on a new machine, and their
+# first minutes are apt (network and disk) while the other compiles.
+# --quick-only: the quick start's machine alone (a few minutes: a change to the set-up).
+run_machine() {
+    local i="$1" cmd="${commands[$1]}" dir="$work/machine-$1"
     mkdir "$dir"
     tar -C "$dir" -xf "$base_tar"
     # The host's Debian sources (main, updates, security), as a fresh install has them.
     rm -f "$dir/etc/apt/sources.list"
+    local f
     for f in /etc/apt/sources.list /etc/apt/sources.list.d/*.sources /etc/apt/sources.list.d/*.list; do
         [[ -f "$f" ]] && grep -q "debian" "$f" && cp "$f" "$dir$f"
     done
@@ -160,34 +153,59 @@ for i in "${!commands[@]}"; do
     # without a cgroup filesystem). A slave copy: unmounting it never touches the host's.
     mount --rbind /sys "$dir/sys"
     mount --make-rslave "$dir/sys"
+    # The shared test material beside the project root (real maps, bad inputs), read-only,
+    # where the host's CI has it: without it the tests that read it skip.
+    if [[ -d "$root/../shared" ]]; then
+        mkdir -p "$dir/root/shared"
+        mount --bind "$root/../shared" "$dir/root/shared"
+        mount -o remount,bind,ro "$dir/root/shared"
+    fi
+    local n_base mib_base n_after mib_after
     read -r n_base mib_base < <(package_totals "$dir")
-    log="$work/command-$i.log"
+    local log="$work/command-$i.log"
     echo "fresh-machine-check: [$((i + 1))/2] $cmd"
-    t=$SECONDS
-    # In the background, so that INT/TERM reach the trap (and the cleanup) at once.
+    local t=$SECONDS rc=0
     chroot "$dir" /usr/bin/env -i HOME=/root LANG=C.UTF-8 TERM=dumb \
         PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
-        ENVMAP_CTEST_ARGS="$ctest_args" \
-        /bin/bash -c "cd /root/envmap && $cmd" >"$log" 2>&1 &
-    rc=0
-    wait $! || rc=$?
-    elapsed=$((SECONDS - t))
+        /bin/bash -c "cd /root/envmap && $cmd" >"$log" 2>&1 || rc=$?
+    local elapsed=$((SECONDS - t))
     # What the command cost the machine: packages (apt keeps the .debs it fetched), the
     # space they take once installed (dpkg's Installed-Size), and the build folder.
     read -r n_after mib_after < <(package_totals "$dir")
+    local fetched build_mib
     fetched=$(du -sm "$dir/var/cache/apt/archives" | cut -f1)
     build_mib=$(du -sm "$dir/root/envmap/build" 2>/dev/null | cut -f1 || echo 0)
-    cost="$((n_after - n_base)) packages, ${fetched} MiB fetched, $((mib_after - mib_base)) MiB installed, build folder ${build_mib} MiB"
+    local cost="$((n_after - n_base)) packages, ${fetched} MiB fetched, $((mib_after - mib_base)) MiB installed, build folder ${build_mib} MiB"
     if ((rc == 0)); then
         echo "fresh-machine-check: [$((i + 1))/2] passed in ${elapsed} s ($cost)"
+        # The test command's slowest tests, for the budget (docs/testing.md).
+        if ((i == 1)); then
+            { grep -E "^ *[0-9]+/[0-9]+ Test +#" "$log" || true; } |
+                sed -E 's/.*Test +#[0-9]+: ([^ ]+) .* ([0-9.]+) sec$/\2 s  \1/' | sort -rn |
+                head -5 | sed 's/^/fresh-machine-check:     slowest: /'
+        fi
     else
         echo "fresh-machine-check: [$((i + 1))/2] FAILED (exit $rc) after ${elapsed} s; its last lines:" >&2
         tail -40 "$log" >&2
-        failed=1
     fi
     [[ -n "$logdir" ]] && mkdir -p "$logdir" && cp "$log" "$logdir/"
     stop_chroot "$dir"
+    if [[ -n "$(mounts_under "$dir")" ]]; then
+        echo "fresh-machine-check: still mounted under $dir, not deleting it" >&2
+        return 1
+    fi
     rm -rf --one-file-system "$dir"
+    return "$rc"
+}
+
+for i in "${!commands[@]}"; do
+    ((quick_only && i > 0)) && break
+    run_machine "$i" &
+    pids+=($!)
+done
+failed=0
+for pid in "${pids[@]}"; do
+    wait "$pid" || failed=1
 done
 echo "fresh-machine-check: done in $((SECONDS - started)) s"
 exit "$failed"

@@ -7,6 +7,6 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "${ENVMAP_BUILD_DIR:-$root/build}"
 # The checks against real tools (tests/e2e/test_peers.cpp) fail instead of skipping when a
 # peer is missing: the line above installed them. ENVMAP_CTEST_ARGS: more ctest arguments
-# (scripts/fresh-machine-check.sh selects by label with it).
+# (a label, -L core, or a name, -R Resample; docs/testing.md lists the labels).
 read -ra extra <<<"${ENVMAP_CTEST_ARGS:-}"
 ENVMAP_REQUIRE_PEERS=1 ctest --output-on-failure -j "$(nproc)" "${extra[@]}"

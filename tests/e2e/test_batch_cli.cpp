@@ -49,7 +49,9 @@ TEST(BatchCli, SigtermLeavesNoPartialFileAndARerunCompletes) {
     WorkDir w;
     fs::create_directories(w.path / "in");
     fs::create_directories(w.path / "out");
-    const int n = 24;
+    // Twelve jobs, each mostly its write (a 384-px float cube, zip): the signal finds the
+    // batch inside a write and leaves most jobs for the rerun.
+    const int n = 12;
     for (int k = 0; k < n; ++k) writeMap(w / ("in/m" + std::to_string(k) + ".exr"), 256);
     std::ofstream(w / "m.json") << R"({"defaults": {"to": "cube", "size": 384, "format": "float",
         "compression": "zip"}, "jobs": [{"input": ")" +
