@@ -311,10 +311,10 @@ TEST(Hostile, FullDiskGivesOneLineErrorAndNoPartialFile) {
     umount(mnt.c_str());
 }
 
-TEST(Hostile, OutputIntoAFileOrMissingFolderFails) {
+TEST(Hostile, OutputIntoAFileFails) {
     WorkDir w;
     std::ofstream(w / "plain.txt") << "x";
-    for (const std::string& out : {w / "plain.txt/out.exr", w / "missing/out.exr"}) {
+    for (const std::string& out : {w / "plain.txt/out.exr", w / "plain.txt/deeper/out.exr"}) {
         CliRun r = run("to-cube " + sample("sky_latlong.exr") + " " + out + " --size 8");
         EXPECT_EQ(r.code, 4) << r.err;
         EXPECT_NE(r.err.find(out), std::string::npos) << r.err;

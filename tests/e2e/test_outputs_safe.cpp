@@ -185,9 +185,9 @@ TEST(OutputsSafe, BatchReplacesOnlyWhatItMadeAndNeverAnInput) {
         expectOneLineError(run("batch " + m + " --report " + report), 2, report, report);
         EXPECT_FALSE(fs::exists(w / "out.exr")) << "the jobs ran before the refusal";
     }
-    // A report into a missing folder is refused before the first job.
-    expectOneLineError(run("batch " + m + " --report " + w / "missing/r.json"), 4,
-                       "folder " + w / "missing" + " does not exist", "report folder");
+    // A report under a file is refused before the first job.
+    expectOneLineError(run("batch " + m + " --report " + a + "/r.json"), 4,
+                       a + " is a file, not a folder", "report under a file");
     EXPECT_FALSE(fs::exists(w / "out.exr")) << "the jobs ran before the refusal";
     EXPECT_EQ(bytesOf(m), sm);
     EXPECT_EQ(bytesOf(a), sa);
@@ -216,6 +216,47 @@ TEST(OutputsSafe, BatchReplacesOnlyWhatItMadeAndNeverAnInput) {
 
 // An existence check and a rename are two steps between which another writer can finish;
 // the rename itself refuses an existing file, so exactly one of two writers wins.
+TEST(OutputsSafe, MissingFoldersAreMadeWhenTheOutputIsWrittenAndSaid) {
+    // As mkdir -p: every command and batch make an output's missing folders when they write
+    // it (not before: a run that fails first leaves no empty folder) and say so on stderr;
+    // a file on the way is refused before any work.
+    WorkDir w;
+    const std::string probe = sample("sky_probe.exr");
+    auto made = [](const CliRun& r, const std::string& folder) {
+        return r.err.find("made folder " + folder + "/") != std::string::npos;
+    };
+    CliRun r = run("to-cube " + probe + " " + quote(w / "faces/a/sky_{face}.exr") + " --size 8");
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* f : {"px", "nx", "py", "ny", "pz", "nz"})
+        EXPECT_TRUE(fs::exists(w / ("faces/a/sky_" + std::string(f) + ".exr"))) << f;
+    EXPECT_TRUE(made(r, w / "faces")) << r.err;
+    r = run("prefilter " + probe + " " + quote(w / "chain/p{level}.exr") + " --size 8");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(w / "chain/p0.exr"));
+    EXPECT_TRUE(made(r, w / "chain")) << r.err;
+    // A batch into folders that do not exist yet, its report too; a dry run makes nothing.
+    std::ofstream(w / "m.json") << R"({"defaults": {"to": "cube", "size": 8}, "jobs": [
+        {"input": ")" + probe + R"(", "output": ")" +
+                                       w / "cubes/{stem}.exr" + R"("}]})";
+    r = run("batch " + w / "m.json" + " --dry-run --report " + w / "dry/r.json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_FALSE(fs::exists(w / "cubes"));
+    r = run("batch " + w / "m.json" + " -q --report " + w / "reports/r.json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(w / "cubes/sky_probe.exr"));
+    EXPECT_TRUE(fs::exists(w / "reports/r.json"));
+    EXPECT_TRUE(made(r, w / "cubes") && made(r, w / "reports")) << r.err;
+    // A run that fails before it writes leaves no folder.
+    r = run("to-cube " + w / "absent.exr " + w / "never/o.exr");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_FALSE(fs::exists(w / "never"));
+    // A file where a folder should be: refused before any work.
+    std::ofstream(w / "notes") << "x";
+    r = run("to-cube " + probe + " " + w / "notes/sub/o.exr");
+    expectOneLineError(r, 4, w / "notes" + " is a file, not a folder", "under a file");
+    EXPECT_EQ(bytesOf(w / "notes"), "x");
+}
+
 TEST(OutputsSafe, OfTwoWritersOfANewOutputExactlyOneSucceeds) {
     WorkDir w;
     for (int round = 0; round < 4; ++round) {

@@ -151,7 +151,26 @@ struct Temp {
 
 // Reserves the temporary name of `path`, first removing stale ones of it (left by a
 // killed process of this host) and saying so through options.notice.
+// The folders on the way to `path` that do not exist yet, made (as mkdir -p does; a
+// folder another writer makes at the same moment is no error).
+void makeFolders(const std::string& path, const WriteOptions& opt) {
+    const fs::path dir = fs::path(path).parent_path();
+    std::error_code ec;
+    if (dir.empty() || fs::is_directory(dir, ec)) return;
+    fs::path first = dir;  // the outermost missing one, for the notice
+    while (!first.parent_path().empty() && first.parent_path() != first &&
+           !fs::exists(first.parent_path(), ec))
+        first = first.parent_path();
+    const bool made = fs::create_directories(dir, ec);
+    std::error_code ignored;
+    if (!made && !fs::is_directory(dir, ignored))
+        throw Error(ErrorKind::Output, path + ": cannot make folder " + dir.string() + ": " +
+                                           (ec ? ec.message() : std::string("not a folder")));
+    if (made && opt.notice) opt.notice("made folder " + first.string() + "/ for " + path);
+}
+
 Temp beginTemp(const std::string& path, const WriteOptions& opt) {
+    makeFolders(path, opt);
     for (const std::string& stale : removeStaleTemporaries(path))
         if (opt.notice)
             opt.notice(stale + ": removed a temporary left by a process that no longer exists");
@@ -484,12 +503,48 @@ Image readImage(const std::string& path, const ReadOptions& opt, FileInfo* info)
                                 [&] { return readImageUnguarded(path, opt, info); });
 }
 
+namespace {
+// The pixel types of the formats that hold only some: a request for another would be
+// written as one of these without a word.
+struct HeldTypes {
+    const char* extensions[2];
+    std::vector<PixelType> types;
+};
+const HeldTypes kHeldTypes[] = {
+    {{".png", nullptr}, {PixelType::UInt8, PixelType::UInt16}},
+    {{".jpg", ".jpeg"}, {PixelType::UInt8}},
+    {{".exr", nullptr}, {PixelType::Half, PixelType::Float}},
+    {{".hdr", ".rgbe"}, {PixelType::Float}},  // RGBE: a shared exponent, read as float
+    {{".pfm", nullptr}, {PixelType::Float}},
+};
+}  // namespace
+
 void checkOutput(const std::string& path, const WriteOptions& opt) {
     if (path.empty()) throw Error(ErrorKind::Usage, "an output path is empty");
-    const fs::path dir = fs::path(path).parent_path();
+    if (opt.type != PixelType::Auto) {
+        const std::string ext = lowerExt(path);
+        for (const HeldTypes& h : kHeldTypes) {
+            if (ext != h.extensions[0] && (!h.extensions[1] || ext != h.extensions[1])) continue;
+            if (std::find(h.types.begin(), h.types.end(), opt.type) != h.types.end()) break;
+            std::string names;
+            for (PixelType t : h.types)
+                names += (names.empty() ? "" : " or ") + std::string(pixelTypeName(t));
+            throw Error(ErrorKind::Usage, path + ": a " + ext.substr(1) + " file holds " + names +
+                                              " pixels, not " + pixelTypeName(opt.type));
+        }
+    }
     std::error_code ec;
-    if (!dir.empty() && !fs::is_directory(dir, ec))
-        throw Error(ErrorKind::Output, path + ": folder " + dir.string() + " does not exist");
+    // The nearest folder on the way that exists must be a folder (the write makes the rest).
+    for (fs::path dir = fs::path(path).parent_path(); !dir.empty(); dir = dir.parent_path()) {
+        const fs::file_status st = fs::status(dir, ec);
+        if (fs::exists(st)) {
+            if (!fs::is_directory(st))
+                throw Error(ErrorKind::Output,
+                            path + ": " + dir.string() + " is a file, not a folder");
+            break;
+        }
+        if (dir == dir.parent_path()) break;
+    }
     if (opt.inputs) {
         const std::string input = opt.inputs->find(path);
         if (!input.empty())

@@ -105,7 +105,9 @@ class OutputGroup {
 };
 
 // The one rule for every file envmap writes, checked before any work and again by every
-// write: the folder exists; the path is not a folder and does not resolve to an input
+// write: its folder exists or can be made (its nearest existing ancestor is a folder; the
+// write makes the missing ones, as mkdir -p does, and says so through
+// WriteOptions::notice); the path is not a folder and does not resolve to an input
 // (Error(Usage)); an existing file is replaced only with overwrite (Error(Output,
 // Remedy::Overwrite)), and with replaceOnlyOwnFiles only if madeByEnvmap.
 void checkOutput(const std::string& path, const WriteOptions& options);

@@ -131,9 +131,72 @@ TEST(ImageIO, RefusesToReplaceAnExistingFileUnlessAsked) {
 TEST(ImageIO, FailedWritesLeaveNothing) {
     TempDir dir;
     const Image img = ramp(4, 2, 3);
-    EXPECT_THROW(writeImage(dir / "missing/x.exr", img, {}), Error);
+    std::ofstream(dir / "plain") << "x";
+    EXPECT_THROW(writeImage(dir / "plain/x.exr", img, {}), Error);
     EXPECT_THROW(writeImage(dir / "x.unknownext", img, {}), Error);
-    EXPECT_EQ(dir.fileCount(), 0u);
+    EXPECT_EQ(dir.fileCount(), 1u);  // the plain file alone
+}
+
+TEST(ImageIO, AFormatHoldsOnlyItsOwnPixelTypes) {
+    // A request the format cannot hold is refused, not written as another type.
+    TempDir dir;
+    auto refusal = [&](const std::string& name, PixelType t) {
+        WriteOptions o;
+        o.type = t;
+        try {
+            checkOutput(dir / name, o);
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::Usage) << name;
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_NE(refusal("o.png", PixelType::Half)
+                  .find("o.png: a png file holds uint8 or uint16 "
+                        "pixels, not half"),
+              std::string::npos);
+    EXPECT_NE(refusal("o.JPG", PixelType::UInt16).find("holds uint8 pixels, not uint16"),
+              std::string::npos);
+    EXPECT_NE(refusal("o.exr", PixelType::UInt8).find("holds half or float pixels"),
+              std::string::npos);
+    EXPECT_NE(refusal("o.pfm", PixelType::Half).find("holds float pixels"), std::string::npos);
+    for (const auto& [name, t] :
+         std::vector<std::pair<std::string, PixelType>>{{"o.png", PixelType::UInt16},
+                                                        {"o.png", PixelType::Auto},
+                                                        {"o.exr", PixelType::Half},
+                                                        {"o.hdr", PixelType::Float},
+                                                        {"o.tif", PixelType::Half},
+                                                        {"o.tif", PixelType::UInt8},
+                                                        {"o.json", PixelType::Float}})
+        EXPECT_EQ(refusal(name, t), "") << name << " " << pixelTypeName(t);
+}
+
+TEST(ImageIO, AWriteMakesItsMissingFoldersAndSaysSo) {
+    TempDir dir;
+    const Image img = ramp(4, 2, 3);
+    std::vector<std::string> notices;
+    WriteOptions o;
+    o.type = PixelType::Float;
+    o.notice = [&](const std::string& n) { notices.push_back(n); };
+    writeImage(dir / "a/b/x.exr", img, o);
+    EXPECT_EQ(readImage(dir / "a/b/x.exr").pixels, img.pixels);
+    ASSERT_EQ(notices.size(), 1u);
+    EXPECT_EQ(notices[0], "made folder " + dir / "a" + "/ for " + dir / "a/b/x.exr");
+    writeImage(dir / "a/b/y.exr", img, o);  // there now: nothing to say
+    EXPECT_EQ(notices.size(), 1u);
+    // A folder on the way that is a file: refused by the check before any work.
+    std::ofstream(dir / "f") << "x";
+    try {
+        checkOutput(dir / "f/g/x.exr", o);
+        ADD_FAILURE() << "a file on the way was accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::Output);
+        EXPECT_NE(std::string(e.what()).find(dir / "f" + " is a file, not a folder"),
+                  std::string::npos)
+            << e.what();
+    }
+    EXPECT_NO_THROW(checkOutput(dir / "new/deeper/x.exr", o));
+    EXPECT_FALSE(std::filesystem::exists(dir / "new"));  // the check makes nothing
 }
 
 TEST(ImageIO, ReadErrorsNameTheFile) {
