@@ -41,6 +41,19 @@ void attach(WriteOptions& write) {
     };
 }
 
+CLI::Validator positive() {
+    return CLI::Validator(
+        [](std::string& s) -> std::string {
+            try {
+                size_t used = 0;
+                if (std::stoll(s, &used) >= 1 && used == s.size()) return "";
+            } catch (const std::exception&) {
+            }
+            return "must be a positive whole number, got '" + s + "'";
+        },
+        "N");
+}
+
 int exitCode(ErrorKind kind) {
     switch (kind) {
         case ErrorKind::Usage:
@@ -107,6 +120,7 @@ Progress::Progress(bool enabled, const char* what)
 void Progress::operator()(double f) {
     if (!enabled_) return;
     std::lock_guard<std::mutex> lock(m_);
+    if (done_) return;
     const double t =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (t < 1.0 || (f < 1.0 && t - last_ < 0.1)) return;
@@ -115,10 +129,12 @@ void Progress::operator()(double f) {
     std::fprintf(stderr, "\r  %s [%s%s] %3d%%", what_, std::string(n, '#').c_str(),
                  std::string(w - n, ' ').c_str(), static_cast<int>(f * 100));
     shown_ = true;
+    // The finished bar ends its line at once: what the command prints next starts its own.
+    if (f >= 1.0) std::fprintf(stderr, "\n"), done_ = true;
 }
 
 Progress::~Progress() {
-    if (shown_) std::fprintf(stderr, "\n");
+    if (shown_ && !done_) std::fprintf(stderr, "\n");
 }
 
 }  // namespace envmap::cli

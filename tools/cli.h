@@ -44,9 +44,13 @@ void attach(WriteOptions& write);
 
 // Exit statuses, the CLI's contract (docs/reliability.md): 1 an input could not be read
 // (skip that file), 2 the request itself is wrong (change the arguments), 4 an output could
-// not be written: a full disk, a missing folder, a file in the way (fix the destination
+// not be written: a full disk, a folder that cannot be made, a file in the way (fix the destination
 // before going on); 3 is compare's --fail-above. batch: 1 when a job failed.
 int exitCode(ErrorKind kind);
+
+// A CLI11 check for counts and sizes: a whole number from 1 ("--size: must be a positive
+// whole number, got '0'").
+CLI::Validator positive();
 
 // --verbose, --quiet, --json.
 struct Printing {
@@ -70,7 +74,7 @@ class Progress {
     ~Progress();
 
   private:
-    bool enabled_, shown_ = false;
+    bool enabled_, shown_ = false, done_ = false;
     const char* what_;
     double last_ = 0;
     std::mutex m_;

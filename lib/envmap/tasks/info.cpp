@@ -2,6 +2,7 @@
 #include <envmap/tasks/info.h>
 #include <envmap/tasks/pipeline.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,17 @@ FileReport describeFile(const std::string& path, const LayoutHints& hints, size_
     r.metadata = img.metadata;
     auto layout = makeLayout(r.layout.spec);
     const auto flux = computeFlux(img, *layout);
+    // The range and mean are the map's: over the texels that hold part of the sphere (a
+    // cross's empty cells and a probe's corners hold none), so that one map stored in two
+    // layouts, or in a cross and in six faces, reads alike. NaN and Inf are counted
+    // everywhere: a conversion refuses them wherever they are.
+    std::vector<unsigned char> inside(img.pixels.size() / std::max(img.channels, 1));
+    std::vector<double> om(img.width);
+    for (int j = 0; j < img.height; ++j) {
+        layout->rowSolidAngles(j, om.data());
+        for (int i = 0; i < img.width; ++i)
+            inside[static_cast<size_t>(j) * img.width + i] = om[i] > 0;
+    }
     for (int c = 0; c < img.channels; ++c) {
         ChannelStats s;
         s.name = img.channelNames[c];
@@ -23,8 +35,8 @@ FileReport describeFile(const std::string& path, const LayoutHints& hints, size_
         s.max = -s.min;
         double sum = 0;
         size_t n = 0;
-        for (size_t k = c; k < img.pixels.size(); k += img.channels) {
-            const float v = img.pixels[k];
+        for (size_t t = 0; t < inside.size(); ++t) {
+            const float v = img.pixels[t * img.channels + c];
             if (std::isnan(v)) {
                 ++s.nan;
                 continue;
@@ -33,6 +45,7 @@ FileReport describeFile(const std::string& path, const LayoutHints& hints, size_
                 ++s.inf;
                 continue;
             }
+            if (!inside[t]) continue;
             s.min = std::min(s.min, double(v));
             s.max = std::max(s.max, double(v));
             sum += v;

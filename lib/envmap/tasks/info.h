@@ -11,9 +11,11 @@ namespace envmap {
 
 struct ChannelStats {
     std::string name;
-    double min = 0, max = 0, mean = 0;  // over finite values
-    size_t nan = 0, inf = 0;
-    double flux = 0;  // sum L * Omega over finite texels, steradian-weighted
+    // Over the finite values of the texels that hold part of the sphere (not a cross's
+    // empty cells, a probe's corners).
+    double min = 0, max = 0, mean = 0;
+    size_t nan = 0, inf = 0;  // over every texel
+    double flux = 0;          // sum L * Omega over finite texels, steradian-weighted
 };
 
 struct FileReport {
