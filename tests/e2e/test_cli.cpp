@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -226,6 +227,87 @@ TEST(Cli, PolyHavenMapsRoundTripThroughACube) {
     }
 }
 
+TEST(Cli, MistypedCommandsAndOptionsNameTheNearestOne) {
+    // As git's and cargo's "did you mean": one line, exit 2, the nearest name when one is
+    // near enough to be a slip, and where to look otherwise.
+    WorkDir w;
+    const std::string probe = sample("sky_probe.exr");
+    auto expectLine = [](const CliRun& r, const std::string& text, const std::string& what) {
+        EXPECT_EQ(r.code, 2) << what << ": " << r.err;
+        EXPECT_EQ(r.err.rfind("envmap: ", 0), 0u) << what << ": " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what << ": " << r.err;
+        EXPECT_NE(r.err.find(text), std::string::npos) << what << ": " << r.err;
+    };
+    expectLine(run("to-cub " + probe + " " + w / "o.exr"),
+               "'to-cub' is not an envmap command (did you mean 'to-cube'?)", "command");
+    expectLine(run("prefliter " + probe), "(did you mean 'prefilter'?)", "swapped letters");
+    expectLine(run("frobnicate"), "'frobnicate' is not an envmap command; envmap --help",
+               "no near command");
+    expectLine(run("to-cube " + probe + " " + w / "o.exr --arrangment hcross"),
+               "to-cube: unknown option --arrangment (did you mean '--arrangement'?)", "option");
+    expectLine(run("to-cube " + probe + " " + w / "o.exr --size 256 --width 512"),
+               "to-cube: unknown option --width; envmap to-cube --help lists its options",
+               "an option of another command");
+    expectLine(run("to-cube " + probe + " " + w / "o.exr " + w / "p.exr"),
+               "to-cube: unexpected argument", "one argument too many");
+    // Sizes are positive: 0 is not "the default".
+    expectLine(run("to-cube " + probe + " " + w / "o.exr --size 0"),
+               "--size: must be a positive whole number, got '0'", "size 0");
+    expectLine(run("to-latlong " + probe + " " + w / "o.exr --width 0"),
+               "--width: must be a positive whole number", "width 0");
+    EXPECT_TRUE(w.files().empty());
+    // `envmap help` and `envmap help COMMAND` print the help, as --help does.
+    CliRun r = run("help");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("to-cube"), std::string::npos) << r.out;
+    r = run("help to-cube");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("--arrangement"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("envmap to-cube"), std::string::npos) << r.out;
+    expectLine(run("help to-cub"), "(did you mean 'to-cube'?)", "help of a mistyped command");
+}
+
+TEST(Cli, RequestsTheOutputCannotHoldAreRefusedBeforeAnyWork) {
+    WorkDir w;
+    const std::string probe = sample("sky_probe.exr");
+    expectCleanFailure(run("to-latlong " + probe + " " + w / "o.png --format half"), w,
+                       "half in a PNG", 0);
+    const CliRun png = run("to-latlong " + probe + " " + w / "o.png --format half");
+    EXPECT_EQ(png.code, 2);
+    EXPECT_NE(png.err.find("a png file holds uint8 or uint16 pixels, not half"), std::string::npos)
+        << png.err;
+    const CliRun faces =
+        run("to-cube " + probe + " " + quote(w / "c_{face}.exr") + " --arrangement hcross");
+    expectCleanFailure(faces, w, "{face} with one image's arrangement", 0);
+    EXPECT_EQ(faces.code, 2);
+    EXPECT_NE(faces.err.find("--arrangement hcross writes one image"), std::string::npos)
+        << faces.err;
+}
+
+TEST(Cli, InfoReadsOneMapAlikeInACrossAndInSixFaces) {
+    // A cross's empty cells are not part of the map: the range and mean are over its faces.
+    WorkDir w;
+    const std::string probe = sample("sky_probe.exr");
+    ASSERT_EQ(run("to-cube " + probe + " " + w / "c.exr --size 32 --format float").code, 0);
+    // The same texels in six files: cube to cube at the same size, each face texel its own
+    // footprint.
+    ASSERT_EQ(run("to-cube " + w / "c.exr " + quote(w / "c_{face}.exr") + " --format float").code,
+              0);
+    const CliRun a = run("info " + w / "c.exr --json"),
+                 b = run("info " + quote(w / "c_{face}.exr") + " --json");
+    ASSERT_EQ(a.code, 0) << a.err;
+    ASSERT_EQ(b.code, 0) << b.err;
+    const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+    ASSERT_EQ(ja["channels"].size(), jb["channels"].size());
+    for (size_t c = 0; c < ja["channels"].size(); ++c)
+        for (const char* k : {"min", "max", "mean", "flux"}) {
+            const double x = ja["channels"][c][k].get<double>(),
+                         y = jb["channels"][c][k].get<double>();
+            EXPECT_NEAR(x, y, 1e-5 * std::max(1.0, std::abs(y))) << k << " of channel " << c;
+        }
+    EXPECT_GT(ja["channels"][0]["min"].get<double>(), 0.0) << "an empty cell counted";
+}
+
 TEST(Cli, BadInputGivesOneLineErrorsAndLeavesNothing) {
     WorkDir w;
     // a truncated and a corrupted copy of a real EXR
@@ -252,7 +334,7 @@ TEST(Cli, BadInputGivesOneLineErrorsAndLeavesNothing) {
                        "unknown layout", n0);
     expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --from cube"), w,
                        "wrong aspect for --from", n0);
-    const CliRun unwritable = run("to-cube " + good + " " + w / "no/such/dir/o.exr");
+    const CliRun unwritable = run("to-cube " + good + " " + w / "odd.exr/dir/o.exr");
     expectCleanFailure(unwritable, w, "unwritable output", n0);
     EXPECT_EQ(unwritable.code, 4) << "an output that cannot be written";
     expectCleanFailure(run("to-cube " + good + " " + w / "o.exr --size -3"), w, "negative size",

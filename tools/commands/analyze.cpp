@@ -87,8 +87,9 @@ void addAnalyze(CLI::App& app, Commands& commands) {
         "analyze", "texel solid angle, angular resolution and anisotropy of a layout or a file");
     c->add_option("SUBJECT", a->subject,
                   "a layout (" + joinNames(layoutNames()) + ") or an environment-map file");
-    c->add_option("--size", a->size, "layout size (lat-long height; face / disc / square side)");
-    c->add_option("--width", a->width, "lat-long width (height = width / 2)");
+    c->add_option("--size", a->size, "layout size (lat-long height; face / disc / square side)")
+        ->check(positive());
+    c->add_option("--width", a->width, "lat-long width (height = width / 2)")->check(positive());
     c->add_option("--convention", a->convention, joinNames(conventionNames()) + " (default gl)");
     c->add_option("--arrangement", a->arrangement, "cube arrangement (default hcross)");
     c->add_option("--from", a->from, "a file's layout, overriding detection");

@@ -78,8 +78,10 @@ void add(CLI::App& app, Commands& commands, const char* name, LayoutKind kind, c
     c->add_option("--size", a->size,
                   latlong ? "output height (width = 2 x size)"
                           : "output face / disc / square / hemisphere side (default: keep the "
-                            "source's angular resolution)");
-    if (latlong) c->add_option("--width", a->width, "output width (height = width / 2)");
+                            "source's angular resolution)")
+        ->check(positive());
+    if (latlong)
+        c->add_option("--width", a->width, "output width (height = width / 2)")->check(positive());
     if (cube)
         c->add_option("--arrangement", a->arrangement,
                       "hcross, vcross, hstrip, vstrip, 3x2, exr (OpenEXR N x 6N), or faces (use "

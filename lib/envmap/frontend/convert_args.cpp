@@ -161,6 +161,11 @@ ConvertOptions toConvertOptions(LayoutKind to, const ConvertArgs& a, const std::
     if (!a.arrangement.empty() && a.arrangement != "faces")
         o.toArrangement = parseOption<CubeArrangement>(p + "arrangement", a.arrangement,
                                                        parseArrangement, arrangementOptionNames());
+    if (to == LayoutKind::Cube && isFacePattern(a.output) && !a.arrangement.empty() &&
+        a.arrangement != "faces")
+        throw Error(ErrorKind::Usage, p + "arrangement " + a.arrangement +
+                                          " writes one image, but the output " + a.output +
+                                          " names six face files ({face}): drop one of them");
     if (a.arrangement == "faces" && !isFacePattern(a.output))
         throw Error(ErrorKind::Usage, p + "arrangement faces needs {face} in the output, e.g. "
                                           "out_{face}.exr");

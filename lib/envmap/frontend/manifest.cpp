@@ -4,6 +4,7 @@
 #include <envmap/core/parallel.h>
 #include <envmap/frontend/convert_args.h>
 #include <envmap/frontend/manifest.h>
+#include <envmap/frontend/suggest.h>
 #include <envmap/io/face_patterns.h>
 #include <envmap/io/image_io.h>
 #include <glob.h>
@@ -92,8 +93,12 @@ void checkField(const Where& w, const std::string& key, const json& v) {
     auto it = fields.find(key);
     if (it == fields.end()) {
         std::string names;
+        std::vector<std::string> keys;
         for (const auto& [k, kind] : fields) names += (names.empty() ? "" : ", ") + k;
-        w.fail(key, "unknown field (fields: " + names + ")");
+        for (const auto& [k, kind] : fields) keys.push_back(k);
+        const std::string near = nearestName(key, keys);
+        w.fail(key, "unknown field" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                        " (fields: " + names + ")");
     }
     bool ok = false;
     switch (it->second) {
@@ -366,6 +371,9 @@ std::vector<BatchJob> loadManifest(const std::string& path) {
             if (!merged.contains(req)) w.fail(req, "missing");
         for (const char* named : {"input", "output"})
             if (merged[named].get<std::string>().empty()) w.fail(named, "is empty");
+        for (const char* n : {"size", "width"})
+            if (merged.contains(n) && merged[n].get<double>() < 1)
+                w.fail(n, brief(merged[n]) + ": must be positive");
         if (merged.contains("threads")) {
             const long long t = merged["threads"].get<long long>();
             if (t < 0 || t > kMaxThreads)

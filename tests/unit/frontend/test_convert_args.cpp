@@ -87,6 +87,16 @@ TEST(ConvertArgs, OptionsTranslateOrNameWhatIsWrong) {
                   toConvertOptions(LayoutKind::Cube, f, "");
               }).find("arrangement faces needs {face}"),
               std::string::npos);
+    ConvertArgs both = a;  // one image and six files at once
+    both.output = "sky_{face}.exr", both.arrangement = "hcross";
+    EXPECT_NE(usageError([&] {
+                  toConvertOptions(LayoutKind::Cube, both);
+              }).find("--arrangement hcross writes one image, but the output sky_{face}.exr"),
+              std::string::npos);
+    both.arrangement = "faces";
+    EXPECT_NO_THROW(toConvertOptions(LayoutKind::Cube, both));
+    both.arrangement = "";
+    EXPECT_NO_THROW(toConvertOptions(LayoutKind::Cube, both));
     ConvertArgs bad = a;
     bad.filter = "sinc";
     const std::string e = usageError([&] { toConvertOptions(LayoutKind::Cube, bad, ""); });

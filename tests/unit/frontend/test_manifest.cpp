@@ -60,7 +60,15 @@ TEST(Manifest, ErrorsNameTheManifestTheJobAndTheField) {
         std::string jobs, expect;
     } cases[] = {
         {R"({"input": ")" + in + R"(", "output": "x.exr", "to": "cube", "sizee": 3})",
-         "job 0: sizee: unknown field"},
+         "job 0: sizee: unknown field; did you mean 'size'?"},
+        {R"({"input": ")" + in + R"(", "output": "x.exr", "to": "cube", "sise": 3})",
+         "job 0: sise: unknown field; did you mean 'size'?"},
+        {R"({"input": ")" + in + R"(", "output": "x.exr", "to": "cube", "zzz": 3})",
+         "job 0: zzz: unknown field (fields: "},
+        {R"({"input": ")" + in + R"(", "output": "x.exr", "to": "cube", "size": 0})",
+         "job 0: size: 0: must be positive"},
+        {R"({"input": ")" + in + R"(", "output": "x.exr", "to": "latlong", "width": -2})",
+         "job 0: width: -2: must be positive"},
         {R"({"input": ")" + in + R"(", "output": "x.exr", "to": "cube", "size": "big"})",
          "job 0: size: must be an integer"},
         {R"({"input": ")" + in + R"(", "output": "x.exr", "to": "hexagon"})",

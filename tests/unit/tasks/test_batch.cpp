@@ -71,7 +71,7 @@ std::string bigManifest(const Scratch& s) {
      "to": "cube", "arrangement": "faces", "from": "angular", "exposure": 1.5},
     {"input": ")" +
            s / "in/cross.exr" + R"(", "output": ")" + s / "out/{stem}_ll.exr" + R"(",
-     "to": "latlong", "width": 64, "size": 0, "rotate": "90,0,0", "filter": "gaussian"},
+     "to": "latlong", "width": 64, "rotate": "90,0,0", "filter": "gaussian"},
     {"input": ")" +
            s / "in/ll1.exr" + R"(", "output": ")" + s / "out/{stem}_zup.exr" + R"(",
      "to": "latlong", "convention": "zup", "flip": true, "format": "half"},
