@@ -149,8 +149,6 @@ struct Temp {
     }
 };
 
-// Reserves the temporary name of `path`, first removing stale ones of it (left by a
-// killed process of this host) and saying so through options.notice.
 // The folders on the way to `path` that do not exist yet, made (as mkdir -p does; a
 // folder another writer makes at the same moment is no error).
 void makeFolders(const std::string& path, const WriteOptions& opt) {
@@ -169,6 +167,8 @@ void makeFolders(const std::string& path, const WriteOptions& opt) {
     if (made && opt.notice) opt.notice("made folder " + first.string() + "/ for " + path);
 }
 
+// Makes the folders of `path` and reserves its temporary name, first removing stale ones
+// of it (left by a killed process of this host); says both through options.notice.
 Temp beginTemp(const std::string& path, const WriteOptions& opt) {
     makeFolders(path, opt);
     for (const std::string& stale : removeStaleTemporaries(path))
