@@ -180,7 +180,8 @@ run_machine() {
         echo "fresh-machine-check: [$((i + 1))/2] passed in ${elapsed} s ($cost)"
         # The test command's slowest tests, for the budget (docs/testing.md).
         if ((i == 1)); then
-            { grep -E "tests passed|^The following tests did not run" "$log" || true; } |
+            awk '/tests passed/ { print } /^The following tests did not run/ { list = 1; print; next }
+                 list && /^[ \t]+[0-9]+ - / { print; next } { list = 0 }' "$log" |
                 sed 's/^/fresh-machine-check:     /'
             { grep -E "^ *[0-9]+/[0-9]+ Test +#" "$log" || true; } |
                 sed -E 's/.*Test +#[0-9]+: ([^ ]+) .* ([0-9.]+) sec$/\2 s  \1/' | sort -rn |
