@@ -308,6 +308,28 @@ TEST(Cli, InfoReadsOneMapAlikeInACrossAndInSixFaces) {
     EXPECT_GT(ja["channels"][0]["min"].get<double>(), 0.0) << "an empty cell counted";
 }
 
+TEST(Cli, TheProgressBarEndsItsLineBeforeTheCommandPrints) {
+    // On a terminal (a pty from script(1), util-linux, in every Debian) the bar shows once
+    // the work has run a second, and its line ends at 100%: what the command prints next
+    // starts a line of its own. With -q there is no bar.
+    const CliRun pty = runCommand("script -qec true /dev/null");
+    if (pty.code != 0)
+        GTEST_SKIP() << "no pseudo-terminal here (script: " << pty.err << pty.out << ")";
+    WorkDir w;
+    const std::string cmd = std::string(ENVMAP_EXE) + " to-cube " + sample("sky_latlong.exr") +
+                            " " + w / "big.exr" + " --size 1536";
+    const CliRun r = runCommand("script -qec " + quote(cmd) + " /dev/null");
+    ASSERT_EQ(r.code, 0) << r.out << r.err;
+    const size_t bar = r.out.rfind("100%");
+    if (bar == std::string::npos) GTEST_SKIP() << "the work took under a second: no bar shown";
+    const std::string after = r.out.substr(bar + 4);
+    EXPECT_EQ(after.rfind("\r\n" + w / "big.exr", 0), 0u) << "after the bar: " << after;
+    fs::remove(w / "big.exr");
+    const CliRun quiet = runCommand("script -qec " + quote(cmd + " -q") + " /dev/null");
+    ASSERT_EQ(quiet.code, 0) << quiet.out;
+    EXPECT_EQ(quiet.out.find('%'), std::string::npos) << quiet.out;
+}
+
 TEST(Cli, BadInputGivesOneLineErrorsAndLeavesNothing) {
     WorkDir w;
     // a truncated and a corrupted copy of a real EXR
