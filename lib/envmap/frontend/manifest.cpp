@@ -94,8 +94,10 @@ void checkField(const Where& w, const std::string& key, const json& v) {
     if (it == fields.end()) {
         std::string names;
         std::vector<std::string> keys;
-        for (const auto& [k, kind] : fields) names += (names.empty() ? "" : ", ") + k;
-        for (const auto& [k, kind] : fields) keys.push_back(k);
+        for (const auto& [k, kind] : fields) {
+            names += (names.empty() ? "" : ", ") + k;
+            keys.push_back(k);
+        }
         const std::string near = nearestName(key, keys);
         w.fail(key, "unknown field" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
                         " (fields: " + names + ")");
