@@ -12,8 +12,8 @@
 # /var/cache/envmap-fresh) and reused; --no-cache builds it from nothing (and refreshes
 # the cache). The mirror and the apt sources are the host's own Debian entries. Needs
 # root (chroot); mounts only /proc, /sys (with its cgroup mounts, as a booted machine has
-# them) and the shared material in each chroot and unmounts everything under its work folder before deleting it,
-# never deleting across a mount point.
+# them) and the shared material in each chroot, and unmounts everything under its work
+# folder before deleting it, never deleting across a mount point.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 use_cache=1
@@ -178,7 +178,8 @@ run_machine() {
     local cost="$((n_after - n_base)) packages, ${fetched} MiB fetched, $((mib_after - mib_base)) MiB installed, build folder ${build_mib} MiB"
     if ((rc == 0)); then
         echo "fresh-machine-check: [$((i + 1))/2] passed in ${elapsed} s ($cost)"
-        # The test command's slowest tests, for the budget (docs/testing.md).
+        # The test command's pass count, the tests that did not run (skipped: something
+        # this machine lacks) and the slowest, for the budget (docs/testing.md).
         if ((i == 1)); then
             awk '/tests passed/ { print } /^The following tests did not run/ { list = 1; print; next }
                  list && /^[ \t]+[0-9]+ - / { print; next } { list = 0 }' "$log" |
