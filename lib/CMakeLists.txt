@@ -28,7 +28,8 @@ target_link_libraries(envmap_core PUBLIC Threads::Threads)
 
 envmap_layer(io)
 target_link_libraries(envmap_io PUBLIC envmap_core
-  PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::OCIO PNG::PNG)
+  PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRCore PkgConfig::OCIO PNG::PNG
+          nlohmann_json::nlohmann_json)
 
 envmap_layer(render)
 target_link_libraries(envmap_render PUBLIC envmap_core PRIVATE tinyobjloader::tinyobjloader)

@@ -3,6 +3,8 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstdio>
 
 namespace envmap::cli {
@@ -34,9 +36,16 @@ void installSignalCleanup() {
     ::signal(SIGXFSZ, SIG_IGN);
 }
 
+namespace {
+// The bar on the terminal, if any: a notice ends its line first, so that the two do not
+// share one (the CLI's own state; the library has none).
+std::atomic<Progress*> shownBar{nullptr};
+}  // namespace
+
 void attach(WriteOptions& write) {
     write.temporaries = &temporaries();
     write.notice = [](const std::string& n) {
+        if (Progress* bar = shownBar.load()) bar->breakLine();
         std::fprintf(stderr, "envmap: %s\n", printableLine(n).c_str());
     };
 }
@@ -64,6 +73,12 @@ int exitCode(ErrorKind kind) {
             return 4;
     }
     return 1;
+}
+
+void addExamples(CLI::App* c, const std::vector<Example>& examples) {
+    std::string text = "Examples:";
+    for (const Example& e : examples) text += std::string("\n  ") + e.command + "\n      " + e.does;
+    c->footer(text);
 }
 
 void addPrintingFlags(CLI::App* c, Printing& p, const std::string& verboseHelp) {
@@ -115,18 +130,36 @@ void addFileOptions(CLI::App* c, FileArgs& a, const FileOptionsHelp& h) {
 }
 
 Progress::Progress(bool enabled, const char* what)
-    : enabled_(enabled && isatty(2)), what_(what), start_(std::chrono::steady_clock::now()) {}
+    : enabled_(enabled && isatty(2)), what_(what), start_(std::chrono::steady_clock::now()) {
+    if (enabled_) shownBar = this;
+}
 
-void Progress::operator()(double f) {
+void Progress::breakLine() {
+    std::lock_guard<std::mutex> lock(m_);
+    if (shown_ && !done_) {
+        std::fprintf(stderr, "\n");
+        shown_ = false;
+        last_ = 0;  // drawn again on the next line at the next update
+    }
+}
+
+void Progress::operator()(const char* step, double f) {
     if (!enabled_) return;
     std::lock_guard<std::mutex> lock(m_);
+    if (step_ != step) {
+        if (shown_ && !done_) std::fprintf(stderr, "\n");
+        step_ = step;
+        shown_ = done_ = false;
+        last_ = 0;
+    }
     if (done_) return;
     const double t =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (t < 1.0 || (f < 1.0 && t - last_ < 0.1)) return;
     last_ = t;
+    f = std::clamp(f, 0.0, 1.0);
     const int w = 30, n = static_cast<int>(f * w);
-    std::fprintf(stderr, "\r  %s [%s%s] %3d%%", what_, std::string(n, '#').c_str(),
+    std::fprintf(stderr, "\r  %-12s [%s%s] %3d%%", step, std::string(n, '#').c_str(),
                  std::string(w - n, ' ').c_str(), static_cast<int>(f * 100));
     shown_ = true;
     // The finished bar ends its line at once: what the command prints next starts its own.
@@ -134,6 +167,8 @@ void Progress::operator()(double f) {
 }
 
 Progress::~Progress() {
+    Progress* self = this;
+    shownBar.compare_exchange_strong(self, nullptr);
     if (shown_ && !done_) std::fprintf(stderr, "\n");
 }
 

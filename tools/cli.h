@@ -9,6 +9,7 @@
 #include <envmap/frontend/convert_args.h>
 #include <envmap/io/image_io.h>
 #include <envmap/io/temporary_files.h>
+#include <envmap/tasks/pipeline.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -52,6 +53,13 @@ int exitCode(ErrorKind kind);
 // whole number, got '0'").
 CLI::Validator positive();
 
+// The examples at the end of a subcommand's help: each a command line and what it does.
+struct Example {
+    const char* command;
+    const char* does;
+};
+void addExamples(CLI::App* c, const std::vector<Example>& examples);
+
 // --verbose, --quiet, --json.
 struct Printing {
     bool verbose = false, quiet = false, json = false;
@@ -66,16 +74,27 @@ struct FileOptionsHelp {
 };
 void addFileOptions(CLI::App* c, FileArgs& a, const FileOptionsHelp& help);
 
-// A progress bar on stderr, only on a terminal and only once the work has run a second.
+// Progress bars on stderr, one line per step of the work ("reading", "resampling",
+// "writing", ...), only on a terminal: a step's bar shows once the command has run a
+// second (quick commands print none), and ends its line at 100% or when the next step
+// starts.
 class Progress {
   public:
     explicit Progress(bool enabled, const char* what = "resampling");
-    void operator()(double fraction);
+    void operator()(const char* step, double fraction);
+    void operator()(double fraction) { (*this)(what_, fraction); }
+    // For the library's options (FileOptions::progress and the like); `this` must outlive it.
+    StepProgress steps() {
+        return [this](const char* step, double f) { (*this)(step, f); };
+    }
+    // Ends the line of a bar half drawn, before another message takes the terminal.
+    void breakLine();
     ~Progress();
 
   private:
     bool enabled_, shown_ = false, done_ = false;
     const char* what_;
+    std::string step_;
     double last_ = 0;
     std::mutex m_;
     std::chrono::steady_clock::time_point start_;

@@ -16,10 +16,11 @@ namespace {
 
 struct Args {
     std::string subject, convention, arrangement, from, fromConvention, fromArrangement, match,
-        matchBy = "worst", quantity = "solid-angle", heatmap, heatmapSphere, report, layouts;
+        matchBy = "worst", quantity = "solid-angle", heatmap, heatmapSphere, report, layouts,
+        texels = "6M";
     int size = 0, width = 0, threads = 0, sphereWidth = 1024;
-    long long texels = 6000000;
-    bool json = false, force = false;
+    Printing print;
+    bool force = false;
 };
 
 std::vector<LayoutKind> parseLayoutList(const std::string& list) {
@@ -53,12 +54,16 @@ int run(const Args& a) {
     o.sphereWidth = a.sphereWidth;
     o.reportDir = a.report;
     if (!a.layouts.empty()) o.reportLayouts = parseLayoutList(a.layouts);
-    o.reportTexels = a.texels;
+    o.reportTexels = parseTexelCount(a.texels, "--texels");
+    // A report compares the cube in the arrangement asked for, else in 3x2 and hcross.
+    if (!a.arrangement.empty()) o.reportArrangements = {preset.arrangement};
     o.write.overwrite = a.force;
     attach(o.write);
     o.threads = a.threads;
+    Progress progress(!a.print.quiet && !a.print.json);
+    o.progress = progress.steps();
     const AnalyzeResult r = analyze(o);
-    if (a.json) {
+    if (a.print.json) {
         nlohmann::ordered_json j;
         if (r.analysis) j = nlohmann::ordered_json::parse(toJson(*r.analysis));
         if (r.matched)
@@ -67,15 +72,18 @@ int run(const Args& a) {
                           {"size", r.matched->size()},
                           {"width", r.matched->width},
                           {"height", r.matched->height}};
+        if (!r.verdict.empty()) j["verdict"] = r.verdict;
         if (!r.written.empty()) j["written"] = r.written;
         std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
         return 0;
     }
+    if (a.print.quiet) return 0;
     if (r.analysis) std::cout << toText(*r.analysis);
     if (r.matched)
         std::printf("  %-26s %s (size %d)\n", ("to match (" + a.matchBy + ")").c_str(),
                     r.matched->describe().c_str(), r.matched->size());
     for (const auto& f : r.written) std::printf("%s\n", f.c_str());
+    if (!r.verdict.empty()) std::printf("%s\n", r.verdict.c_str());
     return 0;
 }
 
@@ -91,7 +99,9 @@ void addAnalyze(CLI::App& app, Commands& commands) {
         ->check(positive());
     c->add_option("--width", a->width, "lat-long width (height = width / 2)")->check(positive());
     c->add_option("--convention", a->convention, joinNames(conventionNames()) + " (default gl)");
-    c->add_option("--arrangement", a->arrangement, "cube arrangement (default hcross)");
+    c->add_option("--arrangement", a->arrangement,
+                  "cube arrangement (default hcross; a --report compares 3x2 and hcross unless "
+                  "given)");
     c->add_option("--from", a->from, "a file's layout, overriding detection");
     c->add_option("--from-convention", a->fromConvention, "a file's convention");
     c->add_option("--from-arrangement", a->fromArrangement, "a file's cube arrangement");
@@ -107,11 +117,17 @@ void addAnalyze(CLI::App& app, Commands& commands) {
     c->add_option("--report", a->report,
                   "write DIR/index.html comparing layouts at a texel budget");
     c->add_option("--layouts", a->layouts, "layouts of the report, comma-separated (default all)");
-    c->add_option("--texels", a->texels, "texel budget of the report (default 6000000)");
+    c->add_option("--texels", a->texels,
+                  "texel budget of the report: 6000000, 4M (SI), 4Mi (binary) or 2048x2048 "
+                  "(default 6M)");
     c->add_option("--threads", a->threads, "worker threads (default: all cores)")
         ->check(CLI::Range(0, kMaxThreads));
-    c->add_flag("--json", a->json, "JSON on stdout");
-    c->add_flag("--force", a->force, "replace existing heatmap files");
+    addPrintingFlags(c, a->print, "(the analysis is always printed in full)");
+    c->add_flag("--force", a->force, "replace existing heatmaps and report files");
+    addExamples(c, {{"envmap analyze cube --size 1024", "solid angle, resolution and anisotropy"},
+                    {"envmap analyze sky.hdr --match cube", "the cube size that keeps its detail"},
+                    {"envmap analyze --report layouts --texels 2048x2048",
+                     "layouts/index.html: which layout keeps the most resolution for 4Mi texels"}});
     commands.push_back({c, [a] { return run(*a); }});
 }
 

@@ -39,6 +39,7 @@ std::map<std::string, std::string> runContext() {
 int runMerge(const Args& a) {
     WriteOptions wo;
     wo.overwrite = true;
+    wo.replaceOnlyOwnFiles = !a.force;
     auto inputs = std::make_shared<InputFiles>();
     inputs->add(a.files);
     wo.inputs = inputs;
@@ -84,8 +85,11 @@ int run(const Args& a) {
     const std::vector<BatchJob> jobs = loadManifest(a.files[0]);
     BatchOptions o;
     o.inputs = batchInputs(jobs, {a.files[0]});
+    // The report of an earlier run is replaced, as the jobs' own outputs are; any other
+    // file only with --force.
     WriteOptions reportWrite;
     reportWrite.overwrite = true;
+    reportWrite.replaceOnlyOwnFiles = !a.force;
     reportWrite.inputs = o.inputs;
     attach(reportWrite);
     if (!a.report.empty()) checkOutput(a.report, reportWrite);

@@ -13,7 +13,7 @@ namespace envmap::cli {
 namespace {
 
 struct Args {
-    std::string a, b, fromA, fromB, via, convention, arrangement, diff;
+    std::string a, b, fromA, fromB, via, convention, arrangement, diff, metric = "rel-rmse";
     int grid = 0, size = 0, diffWidth = 1024, threads = 0;
     double peak = 0, failAbove = -1;
     bool json = false, force = false;
@@ -23,9 +23,14 @@ struct Args {
 int print(const Comparison& c, const Args& a) {
     std::cout << (a.json ? toJson(c) + "\n" : toText(c));
     if (!a.diff.empty() && !a.json) std::printf("%s\n", a.diff.c_str());
-    if (a.failAbove >= 0 && !(c.worstRelRmse() <= a.failAbove)) {
-        std::fprintf(stderr, "envmap: relative RMSE %.4e exceeds --fail-above %.4e\n",
-                     c.worstRelRmse(), a.failAbove);
+    const CompareMetric m =
+        parseOption<CompareMetric>("--metric", a.metric, parseCompareMetric, compareMetricNames());
+    if (a.failAbove >= 0 && !(c.worst(m) <= a.failAbove)) {
+        std::fprintf(stderr, "envmap: %s %.4e exceeds --fail-above %.4e%s\n", compareMetricName(m),
+                     c.worst(m), a.failAbove,
+                     m == CompareMetric::RelativeRmse && c.peaksDominate()
+                         ? " (the brightest directions hold most of the error: see the note)"
+                         : "");
         return 3;
     }
     return 0;
@@ -39,7 +44,10 @@ void addCommonOptions(CLI::App* c, Args& a) {
     c->add_option("--diff", a.diff, "write the difference (B - A) as a float lat-long EXR");
     c->add_option("--diff-width", a.diffWidth, "width of the --diff lat-long (default 1024)");
     c->add_option("--fail-above", a.failAbove,
-                  "exit with status 3 when the worst channel's relative RMSE exceeds this");
+                  "exit with status 3 when the worst channel's --metric exceeds this");
+    c->add_option("--metric", a.metric,
+                  "what --fail-above tests: rel-rmse (default), rel-rmse-without-peaks (the "
+                  "brightest 0.1% of directions left out: a sun), tonemapped-rmse");
     c->add_option("--threads", a.threads, "worker threads (default: all cores)")
         ->check(CLI::Range(0, kMaxThreads));
     c->add_flag("--json", a.json, "JSON on stdout");

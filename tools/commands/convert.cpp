@@ -21,7 +21,7 @@ int run(LayoutKind to, const Args& a) {
     ConvertOptions o = toConvertOptions(to, a);
     attach(o.write);
     Progress progress(!a.print.quiet && !a.print.json);
-    o.resample.progress = [&progress](double f) { progress(f); };
+    o.progress = progress.steps();
 
     const ConvertReport r = convertFile(o);
     if (a.print.json) {
@@ -74,7 +74,8 @@ void add(CLI::App& app, Commands& commands, const char* name, LayoutKind kind, c
         c, *a,
         {"input map (or a pattern with {face} for six cube faces, {half} for paraboloid halves)",
          "output file (the format follows the extension; {face} / {half} patterns allowed)",
-         "8/16-bit outputs: none (default: clip at 1), clamp, reinhard, filmic"});
+         "tone curve before encoding: none (default; 8/16-bit outputs clip at 1), clamp, "
+         "reinhard, filmic; float outputs take it too"});
     c->add_option("--size", a->size,
                   latlong ? "output height (width = 2 x size)"
                           : "output face / disc / square / hemisphere side (default: keep the "

@@ -14,31 +14,37 @@ namespace {
 
 struct Args : FileArgs {
     int order = 3, size = 32;
-    std::string json, layout = "cube", convention, arrangement;
-    bool quiet = false;
+    std::string sh, layout = "cube", convention, arrangement;
+    Printing print;
 };
 
 int run(const Args& a) {
     IrradianceOptions o;
     toFileOptions(a, &o);
     attach(o.write);
+    Progress progress(!a.print.quiet && !a.print.json);
+    o.progress = progress.steps();
     o.order = a.order;
-    if (a.order < 1 || a.order > kMaxShOrder)
-        throw Error(ErrorKind::Usage, "--order must be 1 to " + std::to_string(kMaxShOrder));
-    o.json = a.json;
+    o.json = a.sh;
     o.threads = a.threads;
     o.mapLayout.kind =
         parseOption<LayoutKind>("--layout", a.layout, parseLayoutName, layoutNames());
     const PresetChoice preset = parsePreset(a.convention, a.arrangement);
     o.mapLayout.convention = preset.convention;
     o.mapLayout.arrangement = preset.arrangement;
-    if (a.size < 1) throw Error(ErrorKind::Usage, "--size must be positive");
     o.mapSize = a.size;
     const IrradianceReport r = irradianceFile(o);
-    if (a.quiet) return 0;
+    if (a.print.json) {
+        std::cout << toJson(r, a.input) << "\n";
+        return 0;
+    }
+    if (a.print.quiet) return 0;
     if (r.nonFinite > 0)
         std::cerr << "envmap: warning: " << a.input << ": " << r.nonFinite
                   << " texels with NaN/Inf (counted as 0)\n";
+    if (a.print.verbose)
+        std::printf("%s: %s [%s]\n", a.input.c_str(), r.sourceSpec.describe().c_str(),
+                    r.source.reason.c_str());
     std::cout << toText(r);
     for (const auto& f : r.outputs) std::printf("%s\n", f.c_str());
     return 0;
@@ -59,15 +65,24 @@ void addIrradiance(CLI::App& app, Commands& commands) {
     help.outputRequired = false;
     addFileOptions(c, *a, help);
     c->add_option("--order", a->order,
-                  "bands of spherical harmonics: 2 (4 coefficients), 3 (9, the default), 4 (16)");
-    c->add_option("--json", a->json,
-                  "write the coefficients, their basis, normalisation and frame as JSON");
+                  "bands of spherical harmonics, 1-4: 1 (the mean), 2 (4 coefficients), 3 (9, "
+                  "the default), 4 (16)")
+        ->check(CLI::Range(1, kMaxShOrder));
+    c->add_option("--sh", a->sh,
+                  "write the coefficients, their basis, normalisation and frame to this JSON "
+                  "file (what --json prints)");
     c->add_option("--layout", a->layout,
                   "layout of the --output map: " + joinNames(layoutNames()) + " (default cube)");
-    c->add_option("--size", a->size, "size of the --output map (default 32)");
+    c->add_option("--size", a->size, "size of the --output map (default 32)")->check(positive());
     c->add_option("--convention", a->convention, "convention of the --output map");
     c->add_option("--arrangement", a->arrangement, "cube arrangement of the --output map");
-    c->add_flag("-q,--quiet", a->quiet, "print nothing but errors");
+    addPrintingFlags(c, a->print, "also print the source's layout and how it was detected");
+    addExamples(c,
+                {{"envmap irradiance sky.exr", "print the 9 irradiance coefficients per channel"},
+                 {"envmap irradiance sky.exr --sh sky_sh.json -o sky_irr.exr --size 32",
+                  "write them as JSON, and a 32-px irradiance cube (hcross)"},
+                 {"envmap irradiance sky.hdr --order 4 --json",
+                  "16 coefficients and their basis as JSON on stdout"}});
     commands.push_back({c, [a] { return run(*a); }});
 }
 

@@ -4,7 +4,9 @@
 #include <envmap/tasks/prefilter_file.h>
 
 #include <cstdio>
+#include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "../cli.h"
 
@@ -25,9 +27,7 @@ int run(const Args& a) {
     const PresetChoice preset = parsePreset(a.convention, a.arrangement);
     o.layout.convention = preset.convention;
     o.layout.arrangement = preset.arrangement;
-    if (a.size < 1) throw Error(ErrorKind::Usage, "--size must be positive");
     if (a.levels < 0) throw Error(ErrorKind::Usage, "--levels must be positive (0: all)");
-    if (a.samples < 1) throw Error(ErrorKind::Usage, "--samples must be positive");
     if (a.roughnessMap != "linear")
         throw Error(ErrorKind::Usage,
                     "--roughness-map: unknown value '" + a.roughnessMap + "' (one of: linear)");
@@ -37,7 +37,28 @@ int run(const Args& a) {
     o.prefilter.threads = a.threads;
     o.shJson = a.sh;
     o.shOrder = a.shOrder;
+    Progress progress(!a.print.quiet && !a.print.json);
+    o.progress = progress.steps();
     const PrefilterReport r = prefilterFile(o);
+    if (a.print.json) {
+        nlohmann::ordered_json j;
+        j["input"] = a.input;
+        j["from"] = r.source.spec.describe();
+        j["detected_by"] = r.source.reason;
+        j["outputs"] = r.outputs;
+        for (size_t k = 0; k < r.levels.size(); ++k)
+            j["levels"].push_back({{"layout", r.levels[k].describe()},
+                                   {"width", r.levels[k].width},
+                                   {"height", r.levels[k].height},
+                                   {"roughness", r.roughness[k]}});
+        if (r.texelFormat != TexelFormat::Auto) j["texel_format"] = texelFormatName(r.texelFormat);
+        j["seconds"] = {{"read", r.secondsRead},
+                        {"prefilter", r.secondsPrefilter},
+                        {"sh", r.secondsSH},
+                        {"write", r.secondsWrite}};
+        std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+        return 0;
+    }
     if (a.print.quiet) return 0;
     if (a.print.verbose) {
         std::printf("%s: %s [%s]\n", a.input.c_str(), r.source.spec.describe().c_str(),
@@ -66,44 +87,65 @@ void addPrefilter(CLI::App& app, Commands& commands) {
          "output name with {level} (0 = sharpest), e.g. sky_{level}.exr, or one .ktx2 / .dds "
          "texture holding the chain as its mip levels",
          "8/16-bit outputs: none (default), clamp, reinhard, filmic"});
-    c->add_option("--size", a->size, "level 0's size (cube face side; default 256)");
-    c->add_option("--levels", a->levels, "levels (default: down to 1 texel)");
-    c->add_option("--samples", a->samples, "importance samples per texel (default 128)");
+    c->add_option("--size", a->size, "level 0's size (cube face side; default 256)")
+        ->check(positive());
+    c->add_option("--levels", a->levels, "levels (default: down to 1 texel)")->check(positive());
+    c->add_option("--samples", a->samples, "importance samples per texel (default 128)")
+        ->check(positive());
     c->add_option("--sh", a->sh,
                   "also write level 0's spherical-harmonic coefficients and irradiance (JSON, "
                   "as envmap irradiance --json)");
-    c->add_option("--sh-order", a->shOrder, "SH order for --sh: 1-4 (default 3: 9 coefficients)");
+    c->add_option("--sh-order", a->shOrder,
+                  "bands of spherical harmonics for --sh, 1-4 (default 3: 9 coefficients), as "
+                  "irradiance --order")
+        ->check(CLI::Range(1, kMaxShOrder));
     c->add_option("--roughness-map", a->roughnessMap,
                   "roughness of level k: linear (k / (levels - 1), the default)");
     c->add_option("--layout", a->layout, "layout of the levels (default cube)");
     c->add_option("--convention", a->convention, "output convention (default gl)");
     c->add_option("--arrangement", a->arrangement, "cube arrangement (default hcross)");
     addPrintingFlags(c, a->print, "print the levels, their roughness and timings");
+    addExamples(c, {{"envmap prefilter sky.hdr sky_ggx.ktx2 --size 256",
+                     "a 256-px cube chain, roughness 0 to 1 over its 9 mip levels, in one KTX2"},
+                    {"envmap prefilter sky.hdr 'ggx/sky_{level}.exr' --levels 6 --sh sky_sh.json",
+                     "six hcross EXR files, and level 0's SH coefficients"}});
     commands.push_back({c, [a] { return run(*a); }});
 
     struct LutArgs {
         std::string output;
         int size = 128, samples = 1024;
-        bool force = false, quiet = false;
+        bool force = false;
+        Printing print;
     };
     auto l = std::make_shared<LutArgs>();
     auto* lc = app.add_subcommand(
         "brdf-lut",
         "the split-sum BRDF table: scale (R) and bias (G) of F0, per n.v and roughness");
     lc->add_option("OUTPUT", l->output, "output image (float EXR recommended)")->required();
-    lc->add_option("--size", l->size, "side of the table (default 128)");
-    lc->add_option("--samples", l->samples, "importance samples per texel (default 1024)");
+    lc->add_option("--size", l->size, "side of the table (default 128)")->check(positive());
+    lc->add_option("--samples", l->samples, "importance samples per texel (default 1024)")
+        ->check(positive());
     lc->add_flag("--force", l->force, "replace an existing output");
-    lc->add_flag("-q,--quiet", l->quiet, "print nothing but errors");
+    addPrintingFlags(lc, l->print, "also print what the table holds");
+    addExamples(lc, {{"envmap brdf-lut brdf.exr",
+                      "128x128 float EXR: x = n.v, y = roughness, R = scale, G = bias of F0"}});
     commands.push_back({lc, [l] {
-                            if (l->size < 1 || l->samples < 1)
-                                throw Error(ErrorKind::Usage,
-                                            "--size and --samples must be positive");
                             WriteOptions wo;
                             wo.overwrite = l->force;
                             attach(wo);
-                            writeBrdfLut(l->output, l->size, l->samples, wo);
-                            if (!l->quiet) std::printf("%s\n", l->output.c_str());
+                            const BrdfLutReport r =
+                                writeBrdfLut(l->output, l->size, l->samples, wo);
+                            if (l->print.json) {
+                                nlohmann::ordered_json j;
+                                j["output"] = l->output;
+                                j["size"] = l->size;
+                                j["samples"] = l->samples;
+                                j["holds"] = r.holds;
+                                std::cout << j.dump(2) << "\n";
+                            } else if (!l->print.quiet) {
+                                if (l->print.verbose) std::printf("%s\n", r.holds.c_str());
+                                std::printf("%s\n", l->output.c_str());
+                            }
                             return 0;
                         }});
 }

@@ -21,6 +21,7 @@ int run(const Args& a, bool perspective) {
     attach(o.write);
     Progress progress(!a.print.quiet && !a.print.json, "rendering");
     o.settings.progress = [&progress](double f) { progress(f); };
+    o.progress = progress.steps();
     const RenderReport r = renderFile(o);
     if (a.print.json) {
         nlohmann::ordered_json j;

@@ -1,4 +1,5 @@
 #include <envmap/analysis/compare.h>
+#include <envmap/core/detail/name_table.h>
 #include <envmap/core/error.h>
 #include <envmap/core/flux.h>
 #include <envmap/core/resample.h>
@@ -24,12 +25,44 @@ double usedTexels(const Layout& L) {
     return n;
 }
 
+constexpr Named<CompareMetric> kMetrics[] = {
+    {CompareMetric::RelativeRmse, "rel-rmse"},
+    {CompareMetric::RelativeRmseWithoutPeaks, "rel-rmse-without-peaks"},
+    {CompareMetric::ToneMappedRmse, "tonemapped-rmse"},
+};
+
+double toneMapped(double x) {
+    return x / (1 + std::abs(x));
+}
+
 }  // namespace
 
+const char* compareMetricName(CompareMetric m) {
+    return nameIn(kMetrics, m);
+}
+std::optional<CompareMetric> parseCompareMetric(const std::string& name) {
+    return parseIn(kMetrics, name);
+}
+std::vector<std::string> compareMetricNames() {
+    return namesIn(kMetrics);
+}
+
 double Comparison::worstRelRmse() const {
+    return worst(CompareMetric::RelativeRmse);
+}
+
+double Comparison::worst(CompareMetric m) const {
     double w = 0;
-    for (const auto& c : channels) w = std::max(w, c.relRmse);
+    for (const auto& c : channels)
+        w = std::max(w, m == CompareMetric::RelativeRmse               ? c.relRmse
+                        : m == CompareMetric::RelativeRmseWithoutPeaks ? c.relRmseWithoutPeaks
+                                                                       : c.toneMappedRmse);
     return w;
+}
+
+bool Comparison::peaksDominate() const {
+    return std::any_of(channels.begin(), channels.end(),
+                       [](const ChannelComparison& c) { return c.peakShare > 0.5; });
 }
 
 Comparison compareMaps(const Image& a, const Layout& la, const Image& b, const Layout& lb,
@@ -74,6 +107,35 @@ Comparison compareMaps(const Image& a, const Layout& la, const Image& b, const L
         }
         ch.rmse = std::sqrt(se / n);
         ch.relRmse = sa > 0 ? std::sqrt(se / sa) : (se > 0 ? HUGE_VAL : 0.0);
+        // The peaks: the brightest kPeakFraction of the (equal-area) directions by A.
+        {
+            std::vector<float> values(n);
+            for (size_t t = 0; t < n; ++t) values[t] = ga.pixels[t * ga.channels + k];
+            const size_t peaks = std::max<size_t>(1, static_cast<size_t>(n * kPeakFraction));
+            std::nth_element(values.begin(), values.begin() + (n - peaks), values.end());
+            const float threshold = values[n - peaks];
+            double sePeaks = 0, seRest = 0, saRest = 0, seTone = 0;
+            size_t taken = 0;
+            for (size_t t = 0; t < n; ++t) {
+                const double va = ga.pixels[t * ga.channels + k],
+                             vb = gb.pixels[t * gb.channels + k];
+                const double e2 = (vb - va) * (vb - va);
+                // Ties at the threshold: only as many as the fraction holds.
+                if (va > threshold || (va == threshold && taken < peaks)) {
+                    sePeaks += e2;
+                    taken += va == threshold;
+                } else {
+                    seRest += e2;
+                    saRest += va * va;
+                }
+                const double te = toneMapped(vb) - toneMapped(va);
+                seTone += te * te;
+            }
+            ch.peakShare = se > 0 ? sePeaks / se : 0.0;
+            ch.relRmseWithoutPeaks =
+                saRest > 0 ? std::sqrt(seRest / saRest) : (seRest > 0 ? HUGE_VAL : 0.0);
+            ch.toneMappedRmse = std::sqrt(seTone / n);
+        }
         ch.peak = o.peak > 0 ? o.peak : peak;
         ch.psnr = ch.rmse > 0 ? 20 * std::log10(ch.peak / ch.rmse) : HUGE_VAL;
         const int wi = static_cast<int>(worst % grid->width()),
@@ -130,8 +192,15 @@ std::string toJson(const Comparison& c) {
              {"max_abs_error_direction", {ch.maxDirection.x, ch.maxDirection.y, ch.maxDirection.z}},
              {"flux_a", ch.fluxA},
              {"flux_b", ch.fluxB},
-             {"flux_ratio", num(ch.fluxRatio)}});
+             {"flux_ratio", num(ch.fluxRatio)},
+             {"peak_fraction", kPeakFraction},
+             {"peak_share_of_squared_error", ch.peakShare},
+             {"relative_rmse_without_peaks", num(ch.relRmseWithoutPeaks)},
+             {"tonemapped_rmse", ch.toneMappedRmse}});
     j["worst_relative_rmse"] = num(c.worstRelRmse());
+    j["worst_relative_rmse_without_peaks"] = num(c.worst(CompareMetric::RelativeRmseWithoutPeaks));
+    j["worst_tonemapped_rmse"] = num(c.worst(CompareMetric::ToneMappedRmse));
+    j["peaks_dominate"] = c.peaksDominate();
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
@@ -158,6 +227,24 @@ std::string toText(const Comparison& c) {
                       "  %-8s %11.4e %11.4e %9.2f %11.4e %-24s %11.5g %11.5g %9.6f\n",
                       ch.name.c_str(), ch.rmse, ch.relRmse, ch.psnr, ch.maxAbs, dir, ch.fluxA,
                       ch.fluxB, ch.fluxRatio);
+        s << buf;
+    }
+    std::snprintf(buf, sizeof buf, "  %-8s %24s %22s %17s\n", "channel", "rel. rmse without peaks",
+                  "peaks' share of error", "tone-mapped rmse");
+    s << buf;
+    for (const auto& ch : c.channels) {
+        std::snprintf(buf, sizeof buf, "  %-8s %24.4e %21.1f%% %17.4e\n", ch.name.c_str(),
+                      ch.relRmseWithoutPeaks, 100 * ch.peakShare, ch.toneMappedRmse);
+        s << buf;
+    }
+    if (c.peaksDominate()) {
+        std::snprintf(buf, sizeof buf,
+                      "note: the brightest %.1f%% of the directions (a sun or a lamp) hold most "
+                      "of the squared error, so the plain relative RMSE measures their few "
+                      "texels; the rest of the map is off by %.3g (relative RMSE without the "
+                      "peaks) and the fluxes tell whether the peaks' energy is kept. "
+                      "--fail-above takes --metric rel-rmse-without-peaks or tonemapped-rmse.\n",
+                      100 * kPeakFraction, c.worst(CompareMetric::RelativeRmseWithoutPeaks));
         s << buf;
     }
     return s.str();

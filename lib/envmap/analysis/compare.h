@@ -29,7 +29,24 @@ struct ChannelComparison {
     double maxAbs = 0;  // largest |B - A| on the grid, and its direction
     Vec3 maxDirection;
     double fluxA = 0, fluxB = 0, fluxRatio = 0;  // each in its own layout (flux.h); B / A
+    // A sun makes a plain RMSE the error of its few texels. The brightest kPeakFraction of
+    // the directions (by A's value): their share of the squared error, and the relative
+    // RMSE over the rest of the sphere.
+    double peakShare = 0, relRmseWithoutPeaks = 0;
+    // RMSE of the tone-mapped values, t(x) = x / (1 + |x|) (Reinhard's curve, odd): errors
+    // as a viewer sees them, bright and dark alike, in [0, 1).
+    double toneMappedRmse = 0;
 };
+
+// The share of the directions counted as peaks in ChannelComparison: 0.1%, a cone of 3.6
+// degrees' radius, the size of a sun with its glow in a captured map.
+constexpr double kPeakFraction = 1e-3;
+
+// What compare's --fail-above tests, per channel, the worst channel's.
+enum class CompareMetric { RelativeRmse, RelativeRmseWithoutPeaks, ToneMappedRmse };
+const char* compareMetricName(CompareMetric m);  // "rel-rmse", "rel-rmse-without-peaks", ...
+std::optional<CompareMetric> parseCompareMetric(const std::string& name);
+std::vector<std::string> compareMetricNames();
 
 struct Comparison {
     LayoutSpec a, b;
@@ -38,6 +55,10 @@ struct Comparison {
     std::vector<ChannelComparison> channels;  // A's channels that B also has, by position
     Image difference;                         // B - A on the grid (equal-area octahedral)
     double worstRelRmse() const;
+    double worst(CompareMetric m) const;
+    // True when the peaks hold most of the squared error in some channel: a plain RMSE then
+    // says little about the rest of the map.
+    bool peaksDominate() const;
 };
 
 // Throws Error if the maps share no channel.

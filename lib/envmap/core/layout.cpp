@@ -12,13 +12,13 @@ namespace envmap {
 namespace {
 
 constexpr Named<LayoutKind> kLayouts[] = {
-    {LayoutKind::LatLong, "latlong"},
-    {LayoutKind::Cube, "cube"},
-    {LayoutKind::Angular, "angular"},
-    {LayoutKind::MirrorBall, "mirrorball"},
-    {LayoutKind::Paraboloid, "paraboloid"},
-    {LayoutKind::Octahedral, "octahedral"},
-    {LayoutKind::EqualAreaOctahedral, "octahedral-equal-area"},
+    {LayoutKind::LatLong, "latlong", {"lat-long", "equirect", "equirectangular", "polar"}},
+    {LayoutKind::Cube, "cube", {"cubemap", "cube-map"}},
+    {LayoutKind::Angular, "angular", {"lightprobe", "light-probe"}},
+    {LayoutKind::MirrorBall, "mirrorball", {"mirror-ball", "spheremap", "sphere-map"}},
+    {LayoutKind::Paraboloid, "paraboloid", {"dual-paraboloid"}},
+    {LayoutKind::Octahedral, "octahedral", {"octahedron"}},
+    {LayoutKind::EqualAreaOctahedral, "octahedral-equal-area", {"equal-area-octahedral"}},
 };
 
 constexpr Named<Convention> kConventions[] = {

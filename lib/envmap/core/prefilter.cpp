@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 namespace envmap {
 
@@ -402,19 +403,30 @@ std::vector<Image> prefilterGGX(Image src, const Layout& from, const LayoutSpec&
     // Texel solid angle of the work cube at direction l: (2/N)^2 / (1 + a^2 + b^2)^(3/2) =
     // (2/N)^2 |l_major|^3 for unit l (a, b the face coordinates).
     const double faceTexel = std::pow(2.0 / workFace, 2);
+    // A lobe that spans few of the work cube's bilinear tents needs fewer samples: about
+    // 2.5 per tent of its 4 pi alpha^2 steradians (the solid angle 1 / pdf at its peak),
+    // at least 32, at most M. Only the narrowest lobes take fewer than M (level 1 of a
+    // 256-px chain: 32; measured 0.07% relative RMSE against the brute force, 0.03% at
+    // 128).
+    auto samplesOfLevel = [&](int k) {
+        const double r = roughnessOfLevel(k, levels), alpha = r * r;
+        return std::min(
+            M, std::max(32, static_cast<int>(std::ceil(2.5 * kPi * alpha * alpha / faceTexel))));
+    };
+    // Progress: the share of the work done, a texel costing its samples and bright texels.
+    double totalWork = 0;
+    for (int k = 1; k < levels; ++k)
+        totalWork += double(specs[k].width) * specs[k].height * (samplesOfLevel(k) + bright.size());
+    double workDone = 0;
+    std::mutex progressLock;
     for (int k = 1; k < levels; ++k) {
         auto L = makeLayout(specs[k]);
         const double r = roughnessOfLevel(k, levels), alpha = r * r;
         const double W = lobeWeight(alpha);
         // A bright texel's weight Omega (n.l) D(h) / (4 W), D = alpha^2 / (pi q^2).
         const double a2 = alpha * alpha, brightScale = a2 / (kPi * 4 * W);
-        // A lobe that spans few of the work cube's bilinear tents needs fewer samples: about
-        // 2.5 per tent of its 4 pi alpha^2 steradians (the solid angle 1 / pdf at its peak),
-        // at least 32, at most M. Only the narrowest lobes take fewer than M (level 1 of a
-        // 256-px chain: 32; measured 0.07% relative RMSE against the brute force, 0.03% at
-        // 128).
-        const int Mk = std::min(
-            M, std::max(32, static_cast<int>(std::ceil(2.5 * kPi * alpha * alpha / faceTexel))));
+        const int Mk = samplesOfLevel(k);
+        const double rowWork = double(specs[k].width) * (Mk + bright.size());
         // The Mk samples in the frame of n = +Z (they do not depend on n): l, n.l and the
         // solid angle each stands for, 1 / (Mk pdf) with pdf(l) = D(h) (n.h) / (4 (v.h)) =
         // D / 4 for v = n; lod0, the level for that solid angle at a face's centre.
@@ -471,6 +483,10 @@ std::vector<Image> prefilterGGX(Image src, const Layout& from, const LayoutSpec&
                 }
                 float* p = img.at(i, j);
                 for (int c = 0; c < nc; ++c) p[c] = static_cast<float>(acc[c]);
+            }
+            if (o.progress) {
+                std::lock_guard<std::mutex> hold(progressLock);
+                o.progress((workDone += rowWork) / totalWork);
             }
         });
         out.push_back(std::move(img));

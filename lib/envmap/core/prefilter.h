@@ -26,6 +26,7 @@
 #include <envmap/core/image.h>
 #include <envmap/core/layout.h>
 
+#include <functional>
 #include <vector>
 
 namespace envmap {
@@ -37,6 +38,9 @@ struct PrefilterOptions {
     int levels = 0;     // 0: down to 1 texel (log2(size) + 1 levels)
     int samples = 128;  // per texel of levels >= 1
     int threads = 0;
+    // Called with the fraction of the levels' work done, from worker threads (one call at a
+    // time).
+    std::function<void(double)> progress;
 };
 
 // The levels' layouts: `level0` at size max(1, size >> k) (LayoutSpec::withSize).

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <sstream>
 
 namespace envmap {
@@ -75,6 +76,43 @@ size_t parseByteSize(const std::string& s, const std::string& option) {
     if (!(v * mul < 1152921504606846976.0))
         throw Error(ErrorKind::Usage, option + ": '" + s + "' is more memory than any machine has");
     return static_cast<size_t>(v * mul);
+}
+
+long long parseTexelCount(const std::string& s, const std::string& option) {
+    const auto bad = [&] {
+        return Error(ErrorKind::Usage, option + ": '" + s +
+                                           "' is not a texel count (e.g. 6000000, 4M, 4Mi, "
+                                           "2048x2048)");
+    };
+    // Digits only: std::stod would take "1e9", " 5" or "0x10".
+    const auto whole = [&](const std::string& t) {
+        if (t.empty() || t.size() > 12 || t.find_first_not_of("0123456789") != std::string::npos)
+            throw bad();
+        return std::stod(t);
+    };
+    double v = 0;
+    if (const size_t x = s.find('x'); x != std::string::npos) {
+        v = whole(s.substr(0, x)) * whole(s.substr(x + 1));
+    } else {
+        size_t end = s.find_first_not_of("0123456789.");
+        const std::string number = s.substr(0, end),
+                          unit = end == std::string::npos ? "" : s.substr(end);
+        if (number.empty() || number.find_first_not_of("0123456789.") != std::string::npos ||
+            std::count(number.begin(), number.end(), '.') > 1 || number == ".")
+            throw bad();
+        static const std::pair<const char*, double> units[] = {
+            {"", 1},    {"K", 1e3},     {"k", 1e3},        {"M", 1e6},
+            {"G", 1e9}, {"Ki", 1024.0}, {"Mi", 1048576.0}, {"Gi", 1073741824.0}};
+        const auto u = std::find_if(std::begin(units), std::end(units),
+                                    [&](const auto& e) { return unit == e.first; });
+        if (u == std::end(units)) throw bad();
+        v = std::stod(number) * u->second;
+    }
+    if (!(v >= 1)) throw Error(ErrorKind::Usage, option + " must be positive, got '" + s + "'");
+    // 2^40 texels (a 1M x 1M image): past any map's budget, and exact in a double.
+    if (v > 1099511627776.0)
+        throw Error(ErrorKind::Usage, option + ": '" + s + "' is more texels than any map holds");
+    return static_cast<long long>(std::llround(v));
 }
 
 PresetChoice parsePreset(const std::string& conv, const std::string& arr, const std::string& p) {

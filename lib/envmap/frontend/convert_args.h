@@ -4,9 +4,9 @@
 // options mean on the command line.
 #pragma once
 
+#include <envmap/core/error.h>
 #include <envmap/tasks/convert.h>
 #include <envmap/tasks/pipeline.h>
-#include <envmap/core/error.h>
 
 #include <string>
 #include <vector>
@@ -16,9 +16,9 @@ namespace envmap {
 // What every file task's front end takes (FileOptions in pipeline.h), plus the filter and
 // the thread count, which each task applies in its own place.
 struct FileArgs {
-    std::string input, output, from, fromConvention, fromArrangement, rotate, filter = "area",
-        format = "auto", compression, nan = "keep", colourIn, colourOut, ocioConfig, maxMemory,
-        toneMap;
+    std::string input, output, from, fromConvention, fromArrangement, rotate,
+        filter = "area", format = "auto", compression, nan = "keep", colourIn, colourOut,
+        ocioConfig, maxMemory, toneMap;
     int threads = 0;
     double exposure = 0;
     bool flip = false, force = false;
@@ -63,6 +63,10 @@ Orientation parseRotation(const std::string& text, bool flip, const std::string&
 
 // "512", "512M", "2G" (MiB by default) -> bytes.
 size_t parseByteSize(const std::string& text, const std::string& option);
+
+// A texel count: "6000000", "4M" / "500K" (SI: 4,000,000), "4Mi" / "512Ki" (binary:
+// 4 x 2^20), or an image size "2048x2048" (its product). Throws Error(Usage).
+long long parseTexelCount(const std::string& text, const std::string& option);
 
 // The cube arrangements and "faces" (six files), as --arrangement takes them.
 std::vector<std::string> arrangementOptionNames();

@@ -144,6 +144,7 @@ GpuTexture decodeDds(const std::string& b, const std::string& path, TexelFormat*
     const int faces = cube ? 6 : 1, tb = texelBytes(f);
     const uint32_t want = maxLevels > 0 ? std::min<uint32_t>(levels, maxLevels) : levels;
     GpuTexture t;
+    t.levelsInFile = static_cast<int>(levels);
     t.levels.resize(want);
     for (int face = 0; face < faces; ++face)
         for (uint32_t k = 0; k < levels; ++k) {

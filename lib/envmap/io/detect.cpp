@@ -122,16 +122,12 @@ Detection detectLayout(const Image& img, const std::string& path, const LayoutHi
             kind = LayoutKind::Cube;
             reason = "cube aspect ratio";
         } else if (w == h) {
-            if (darkOutsideFraction(img, 0, w) > 0.9)
-                throw Error(ErrorKind::Input,
-                            path +
-                                ": square image with a dark outside: could be angular or "
-                                "mirrorball",
-                            Remedy::SourceLayout);
+            const std::vector<LayoutKind> c = candidateLayouts(img);
             throw Error(ErrorKind::Input,
                         path +
-                            ": square image without a disc: could be octahedral or "
-                            "octahedral-equal-area",
+                            (c[0] == LayoutKind::Angular ? ": square image with a dark outside"
+                                                         : ": square image without a disc") +
+                            ": could be " + layoutName(c[0]) + " or " + layoutName(c[1]),
                         Remedy::SourceLayout);
         } else {
             throw Error(ErrorKind::Input,
@@ -146,6 +142,13 @@ Detection detectLayout(const Image& img, const std::string& path, const LayoutHi
     fitLayout(s, arr.has_value(), path);
     det.reason = reason;
     return det;
+}
+
+std::vector<LayoutKind> candidateLayouts(const Image& img) {
+    if (img.width != img.height || img.width == 0) return {};
+    if (darkOutsideFraction(img, 0, img.width) > 0.9)
+        return {LayoutKind::Angular, LayoutKind::MirrorBall};
+    return {LayoutKind::Octahedral, LayoutKind::EqualAreaOctahedral};
 }
 
 void checkLayoutShape(int w, int h, const std::string& path, const LayoutHints& hints) {

@@ -16,6 +16,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace envmap {
 
@@ -30,8 +31,14 @@ struct Detection {
     std::string reason;  // e.g. "2:1 aspect ratio", "OpenEXR envmap attribute"
 };
 
-// Throws Error(Input) naming `path` when the size fits no layout or is ambiguous.
+// Throws Error(Input) naming `path` when the size fits no layout, or Error(Input,
+// Remedy::SourceLayout) when several fit (candidateLayouts).
 Detection detectLayout(const Image& img, const std::string& path, const LayoutHints& hints = {});
+
+// The layouts an image without metadata could hold when its shape does not decide: a
+// square with a dark outside is angular or mirrorball, any other square octahedral or
+// octahedral-equal-area. Empty when the shape decides (or fits nothing).
+std::vector<LayoutKind> candidateLayouts(const Image& img);
 
 // The shape test of detectLayout, on the header's size alone, so that a file whose size
 // fits no layout (a fuzzed 4259841 x 3 header) is refused before its pixels are

@@ -63,7 +63,10 @@ Image readSideBySide(const std::vector<std::string>& files, const ReadOptions& o
     Image out;
     for (size_t k = 0; k < files.size(); ++k) {
         FileInfo fi;
-        Image part = readImage(files[k], opt, &fi);
+        ReadOptions one = opt;
+        if (opt.progress)
+            one.progress = [&opt, k, n = files.size()](double f) { opt.progress((k + f) / n); };
+        Image part = readImage(files[k], one, &fi);
         if (k == 0) {
             if (part.width != part.height)
                 throw Error(ErrorKind::Input, files[k] + ": " + std::to_string(part.width) + "x" +

@@ -300,6 +300,10 @@ GpuTexture readTexture(const std::string& path, TexelFormat* format, int maxLeve
     const auto container = textureContainerOf(path);
     if (!container) throw Error(ErrorKind::Input, path + ": not a .ktx2 or .dds file");
     std::error_code ec;
+    // Worded as image_io's readers word it, for every format alike.
+    if (!std::filesystem::exists(path, ec)) throw Error(ErrorKind::Input, path + ": no such file");
+    if (std::filesystem::is_directory(path, ec))
+        throw Error(ErrorKind::Input, path + ": is a folder, not a file");
     const auto size = std::filesystem::file_size(path, ec);
     if (ec) throw Error(ErrorKind::Input, path + ": cannot read: " + ec.message());
     // Decoded texels take at most 4 times the file's bytes (a 4-byte packed texel becomes 4
@@ -328,6 +332,9 @@ Image textureLevel0AsImage(const GpuTexture& t) {
             if (f.width != n || f.height != n || f.channels != nc)
                 throw Error(ErrorKind::Input, "a cube texture's faces differ in size");
         img = Image::uninitialized(6 * n, n, nc, faces[0].channelNames);
+        // The file's attributes (a prefiltered chain's roughness per level), then the layout
+        // the faces are held in here.
+        img.metadata = t.metadata;
         for (int f = 0; f < 6; ++f)
             for (int j = 0; j < n; ++j)
                 std::memcpy(img.at(f * n, j), faces[f].at(0, j), sizeof(float) * nc * n);

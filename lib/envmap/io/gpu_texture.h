@@ -44,6 +44,7 @@ struct GpuTexture {
     // Written as KTX2 key/value data (DDS has no place for it): envmap's layout, preset and
     // prefilter attributes, so that a reader need not guess.
     std::map<std::string, std::string> metadata;
+    int levelsInFile = 0;  // as read: the file's level count, though fewer may be decoded
     int faces() const { return levels.empty() ? 0 : static_cast<int>(levels[0].size()); }
     int width() const { return levels.empty() ? 0 : levels[0][0].width; }
     int height() const { return levels.empty() ? 0 : levels[0][0].height; }

@@ -21,7 +21,10 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <mutex>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <system_error>
 
@@ -97,7 +100,8 @@ std::string lowerExt(const std::string& path) {
 std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path, size_t budget) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error(ErrorKind::Input, path + ": no such file");
-    if (fs::is_directory(path, ec)) throw Error(ErrorKind::Input, path + ": is a directory");
+    if (fs::is_directory(path, ec))
+        throw Error(ErrorKind::Input, path + ": is a folder, not a file");
     const char* format = readerFor(path);
     if (!format)
         throw Error(
@@ -207,6 +211,12 @@ void writePfm(Temp& tmp, const std::string& path, const Image& img, int nc, int 
     }
 }
 
+// OpenImageIO's progress callback, forwarding to a std::function<void(double)>; false: go on.
+bool reportProgress(void* progress, float done) {
+    (*static_cast<std::function<void(double)>*>(progress))(done);
+    return false;
+}
+
 // Writes columns [x0, x0 + w) of img (all of it when w < 0) as one file to a temporary
 // name; returns that name (not yet renamed). A region is written in place, with OpenImageIO's
 // strides: a copy of each cube face would cost its size in fresh pages.
@@ -272,7 +282,9 @@ Temp writeTemp(const std::string& path, const Image& img, const WriteOptions& op
     if (!opened) failWith("cannot write: " + out->geterror());
     const OIIO::stride_t xstride = img.channels * sizeof(float);
     if (w == img.width) {
-        if (!out->write_image(OIIO::TypeDesc::FLOAT, img.at(x0, 0), xstride, xstride * img.width))
+        if (!out->write_image(OIIO::TypeDesc::FLOAT, img.at(x0, 0), xstride, xstride * img.width,
+                              OIIO::AutoStride, opt.progress ? reportProgress : nullptr,
+                              const_cast<std::function<void(double)>*>(&opt.progress)))
             failWith("write failed: " + out->geterror());
     } else {
         // OpenImageIO encodes a region that is not contiguous (a face of a cube strip) from a
@@ -290,6 +302,7 @@ Temp writeTemp(const std::string& path, const Image& img, const WriteOptions& op
                           band.data() + size_t(j - y0) * rowFloats);
             if (!out->write_scanlines(y0, y1, 0, OIIO::TypeDesc::FLOAT, band.data()))
                 failWith("write failed: " + out->geterror());
+            if (opt.progress) opt.progress(double(y1) / img.height);
         }
     }
     if (!out->close()) failWith("write failed: " + out->geterror());
@@ -371,7 +384,7 @@ Image readTextureImage(const std::string& path, const ReadOptions& opt, FileInfo
         info->height = img.height;
         info->channels = img.channels;
         info->tiled = false;
-        info->mipLevels = 1;
+        info->mipLevels = std::max(1, t.levelsInFile);
     }
     return img;
 }
@@ -473,6 +486,7 @@ Image readImageUnguarded(const std::string& path, const ReadOptions& opt, FileIn
         // reads and hands them out alone: bands of rows, each read through its own handle
         // on the file, keep both cores busy (0.56 -> 0.51 s for a 4096x2048 float zip file).
         const size_t rowFloats = size_t(spec.width) * spec.nchannels;
+        std::atomic<int> rowsRead{0};
         parallelFor(bands, bands, [&](int b) {
             const int y0 = spec.height * b / bands, y1 = spec.height * (b + 1) / bands;
             std::unique_ptr<OIIO::ImageInput> own = b == 0 ? nullptr : openInput(path, budget);
@@ -482,11 +496,22 @@ Image readImageUnguarded(const std::string& path, const ReadOptions& opt, FileIn
                 rs.y != spec.y || rs.nchannels != spec.nchannels || rs.format != spec.format ||
                 rs.channelformats != spec.channelformats || rs.tile_width != 0)
                 throw Error(ErrorKind::Input, path + ": the file changed while it was read");
-            if (!r.read_scanlines(0, 0, spec.y + y0, spec.y + y1, spec.z, 0, spec.nchannels, as,
-                                  img.pixels.data() + y0 * rowFloats))
-                throw corrupt(r);
+            // With a progress bar to feed, in steps of 256 rows (a multiple of every EXR
+            // compression's line block, so that no block is decompressed twice).
+            const int step = opt.progress ? 256 : y1 - y0;
+            for (int a = y0; a < y1;) {
+                const int b = std::min(y1, opt.progress ? (a / step + 1) * step : y1);
+                if (!r.read_scanlines(0, 0, spec.y + a, spec.y + b, spec.z, 0, spec.nchannels, as,
+                                      img.pixels.data() + a * rowFloats))
+                    throw corrupt(r);
+                if (opt.progress) opt.progress(double(rowsRead += b - a) / spec.height);
+                a = b;
+            }
         });
-    } else if (!in->read_image(0, 0, 0, spec.nchannels, as, img.pixels.data())) {
+    } else if (!in->read_image(0, 0, 0, spec.nchannels, as, img.pixels.data(), OIIO::AutoStride,
+                               OIIO::AutoStride, OIIO::AutoStride,
+                               opt.progress ? reportProgress : nullptr,
+                               const_cast<std::function<void(double)>*>(&opt.progress))) {
         throw corrupt(*in);
     }
     // Some decoders fill what a truncated file lacks (libjpeg: grey, libtiff: zeros), say so
@@ -565,6 +590,12 @@ void checkOutput(const std::string& path, const WriteOptions& opt) {
 }
 
 bool madeByEnvmap(const std::string& path) {
+    if (lowerExt(path) == ".json") {
+        // A batch report: an object with its "summary" and its "jobs" (tasks/batch.h).
+        std::ifstream f(path);
+        const nlohmann::json j = nlohmann::json::parse(f, nullptr, false);
+        return j.is_object() && j.contains("summary") && j.contains("jobs") && j["jobs"].is_array();
+    }
     try {
         if (!readAttribute(path, "envmap:batch_options_hash").empty()) return true;
         const std::string ext = lowerExt(path);
@@ -620,10 +651,22 @@ void writeSideBySide(const std::vector<std::string>& files, const Image& img,
     WriteOptions each = opt;
     each.type = resolveOutputType(files[0], img, opt);
     std::vector<Temp> temps(files.size());
+    // The progress of all the files: the sum of each one's fraction.
+    std::vector<double> done(files.size(), 0.0);
+    std::mutex doneLock;
     try {
         parallelFor(static_cast<int>(files.size()), 0, [&](int k) {
+            WriteOptions mine = each;
+            if (opt.progress)
+                mine.progress = [&, k](double f) {
+                    std::lock_guard<std::mutex> hold(doneLock);
+                    done[k] = f;
+                    double sum = 0;
+                    for (double d : done) sum += d;
+                    opt.progress(sum / files.size());
+                };
             temps[k] = namingThreadFailures(files[k], ErrorKind::Output, [&] {
-                return writeTemp(files[k], img, each, k * n, n);
+                return writeTemp(files[k], img, mine, k * n, n);
             });
         });
     } catch (...) {

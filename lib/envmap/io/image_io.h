@@ -35,6 +35,9 @@ struct ReadOptions {
     // Called with the header's size before any pixel buffer is allocated; throws to refuse
     // the file (layout detection uses it to reject sizes that fit no layout).
     std::function<void(int width, int height)> checkSize;
+    // Called with the fraction of the pixels decoded, for a caller's progress bar; may be
+    // called from several threads at once.
+    std::function<void(double)> progress;
 };
 
 struct FileInfo {
@@ -76,6 +79,9 @@ struct WriteOptions {
     // Receives one-line notices that are not errors (a stale temporary removed); may be
     // called from worker threads, one call at a time per write.
     std::function<void(const std::string&)> notice;
+    // Called with the fraction of the pixels encoded (of all the files of a writeSideBySide),
+    // for a caller's progress bar; may be called from several threads at once.
+    std::function<void(double)> progress;
 };
 
 // Outputs written together (the levels of a chain, a map and its JSON): each is finished
@@ -113,7 +119,8 @@ class OutputGroup {
 void checkOutput(const std::string& path, const WriteOptions& options);
 
 // True if `path` is a file a batch job of envmap wrote: it carries the batch options hash,
-// or, in a format that keeps no metadata (.hdr, .pfm, .jpg, .dds), it reads as an image.
+// or, in a format that keeps no metadata (.hdr, .pfm, .jpg, .dds), it reads as an image;
+// a .json file: a batch report (an object with "summary" and "jobs").
 bool madeByEnvmap(const std::string& path);
 
 // The pixel type writeImage would use for `path` under `options`.

@@ -229,6 +229,7 @@ GpuTexture decodeKtx2(const std::string& b, const std::string& path, TexelFormat
     if (n > 32 || b.size() < 80 + 24 * size_t{n}) throw bad("truncated level index");
     const int tb = texelBytes(f);
     GpuTexture t;
+    t.levelsInFile = static_cast<int>(n);
     const uint32_t want = maxLevels < 0 ? 0 : maxLevels > 0 ? std::min<uint32_t>(n, maxLevels) : n;
     for (uint32_t k = 0; k < want; ++k) {
         const uint64_t off = load64(b, 80 + 24 * k), len = load64(b, 88 + 24 * k);

@@ -27,21 +27,23 @@ void writeHeatmap(const std::string& path, const Image& values, const std::strin
     writePicture(path, renderHeatmap(values, ho), write);
 }
 
-// The report's folder (created), its pictures and pages, always replaced.
-void writeReport(const std::string& dir, const ReportOptions& options, const WriteOptions& write) {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec || !std::filesystem::is_directory(dir))
-        throw Error(ErrorKind::Output, dir + ": cannot create the report folder");
-    WriteOptions replace = write;
-    replace.overwrite = true;
-    for (const ReportFile& f : makeReport(options).files) {
+// The report's files in `dir`: all finished before any is renamed into place, so that a
+// failure leaves the previous report whole. Returns the verdict.
+std::string writeReport(const std::string& dir, const ReportOptions& options,
+                        const WriteOptions& write) {
+    WriteOptions together = write;
+    OutputGroup group;
+    together.group = &group;
+    const Report report = makeReport(options);
+    for (const ReportFile& f : report.files) {
         const std::string path = (std::filesystem::path(dir) / f.name).string();
         if (f.picture.width > 0)
-            writePicture(path, f.picture, replace);
+            writePicture(path, f.picture, together);
         else
-            writeTextFile(path, f.text, replace);
+            writeTextFile(path, f.text, together);
     }
+    group.commit();
+    return report.verdict.text;
 }
 
 std::string title(Quantity q, const LayoutSpec& s) {
@@ -54,20 +56,25 @@ std::string title(Quantity q, const LayoutSpec& s) {
 AnalyzeResult analyze(const AnalyzeOptions& given) {
     AnalyzeOptions o = given;
     if (!parseLayoutName(o.subject)) o.write = guardingInputs(o.write, {o.subject});
+    ReportOptions ro;
+    ro.layouts = o.reportLayouts;
+    ro.arrangements = o.reportArrangements;
+    ro.texelBudget = o.reportTexels;
+    ro.threads = o.threads;
+    if (o.progress) ro.progress = [&o](double f) { o.progress("analysing layouts", f); };
     {
         std::vector<std::string> outputs;
         for (const std::string* p : {&o.heatmap, &o.heatmapSphere})
             if (!p->empty()) outputs.push_back(*p);
+        if (!o.reportDir.empty())
+            for (const std::string& f : reportFileNames(ro))
+                outputs.push_back((std::filesystem::path(o.reportDir) / f).string());
         checkOutputPaths(outputs, o.write);
     }
     AnalyzeResult r;
     if (!o.reportDir.empty()) {
-        ReportOptions ro;
-        ro.layouts = o.reportLayouts;
-        ro.texelBudget = o.reportTexels;
-        ro.threads = o.threads;
-        writeReport(o.reportDir, ro, o.write);
-        r.written.push_back(o.reportDir + "/index.html");
+        r.verdict = writeReport(o.reportDir, ro, o.write);
+        r.written.push_back((std::filesystem::path(o.reportDir) / "index.html").string());
     }
     if (o.subject.empty()) {
         if (o.reportDir.empty())

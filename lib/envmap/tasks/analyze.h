@@ -3,6 +3,7 @@
 #pragma once
 
 #include <envmap/analysis/analysis.h>
+#include <envmap/tasks/pipeline.h>
 
 #include <optional>
 #include <string>
@@ -21,16 +22,21 @@ struct AnalyzeOptions {
     Quantity quantity = Quantity::SolidAngle;
     std::string heatmap, heatmapSphere;  // PNG outputs ("" = none)
     int sphereWidth = 1024;
-    std::string reportDir;                  // "" = no report
-    std::vector<LayoutKind> reportLayouts;  // empty: all
+    std::string reportDir;                            // "" = no report
+    std::vector<LayoutKind> reportLayouts;            // empty: all
+    std::vector<CubeArrangement> reportArrangements;  // empty: ReportOptions' default
     long long reportTexels = 6000000;
-    WriteOptions write;  // overwrite, temporaries, notices for the heatmaps and the report
+    // The heatmaps and the report: overwrite (every file of the report is checked before
+    // any work, like any output), temporaries, notices.
+    WriteOptions write;
     int threads = 0;
+    StepProgress progress;  // "analysing layouts" for the report; null: none
 };
 
 struct AnalyzeResult {
     std::optional<LayoutAnalysis> analysis;  // absent when only a report was asked for
     std::optional<LayoutSpec> matched;       // the matching layout at its size
+    std::string verdict;                     // the report's (ReportVerdict::text), if any
     std::vector<std::string> written;        // files made
 };
 

@@ -54,6 +54,8 @@ ConvertReport convertFile(const ConvertOptions& given) {
     rep.target = ts;
 
     auto t1 = std::chrono::steady_clock::now();
+    if (o.progress && !o.resample.progress)
+        o.resample.progress = [&o](double f) { o.progress("resampling", f); };
     ResampleResult r = resample(src.image, *from, *to, o.resample);
     rep.secondsResample = detail::secondsSince(t1);
     src.image = Image();  // release the input before encoding and writing

@@ -1,3 +1,4 @@
+#include <envmap/core/error.h>
 #include <envmap/core/flux.h>
 #include <envmap/tasks/info.h>
 #include <envmap/tasks/pipeline.h>
@@ -5,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -13,10 +15,25 @@ namespace envmap {
 FileReport describeFile(const std::string& path, const LayoutHints& hints, size_t maxBytes) {
     FileReport r;
     r.path = path;
-    Image img = readEnvironment(path, hints, maxBytes, &r.layout, &r.file);
+    Image img;
+    try {
+        img = readEnvironment(path, hints, maxBytes, &r.layout, &r.file);
+    } catch (const Error& e) {
+        // Several layouts fit: the image is still described, with the candidates, so that
+        // the user can pick one for --from.
+        if (e.remedy() != Remedy::SourceLayout) throw;
+        ReadOptions ro;
+        ro.maxBytes = maxBytes;
+        img = readImage(path, ro, &r.file);
+        r.candidates = candidateLayouts(img);
+        if (r.candidates.empty()) throw;
+        r.undecided = e.what();
+    }
     r.metadata = img.metadata;
-    auto layout = makeLayout(r.layout.spec);
-    const auto flux = computeFlux(img, *layout);
+    std::unique_ptr<Layout> layout;
+    if (r.candidates.empty()) layout = makeLayout(r.layout.spec);
+    const std::vector<double> flux =
+        layout ? computeFlux(img, *layout) : std::vector<double>(img.channels, 0.0);
     // The range and mean are the map's: over the texels that hold part of the sphere (a
     // cross's empty cells and a probe's corners hold none), so that one map stored in two
     // layouts, or in a cross and in six faces, reads alike. NaN and Inf are counted
@@ -24,7 +41,10 @@ FileReport describeFile(const std::string& path, const LayoutHints& hints, size_
     std::vector<unsigned char> inside(img.pixels.size() / std::max(img.channels, 1));
     std::vector<double> om(img.width);
     for (int j = 0; j < img.height; ++j) {
-        layout->rowSolidAngles(j, om.data());
+        if (layout)
+            layout->rowSolidAngles(j, om.data());
+        else
+            std::fill(om.begin(), om.end(), 1.0);
         for (int i = 0; i < img.width; ++i)
             inside[static_cast<size_t>(j) * img.width + i] = om[i] > 0;
     }
@@ -66,12 +86,20 @@ std::string toJson(const FileReport& r) {
     j["type"] = pixelTypeName(r.file.type);
     j["width"] = r.file.width;
     j["height"] = r.file.height;
-    j["layout"] = layoutName(r.layout.spec.kind);
-    j["convention"] = conventionName(r.layout.spec.convention);
-    if (r.layout.spec.kind == LayoutKind::Cube)
-        j["arrangement"] = arrangementName(r.layout.spec.arrangement);
-    j["size"] = r.layout.spec.size();
-    j["detected_by"] = r.layout.reason;
+    j["mip_levels"] = r.file.mipLevels;
+    if (!r.candidates.empty()) {
+        j["layout"] = nullptr;
+        j["candidates"] = nlohmann::ordered_json::array();
+        for (LayoutKind k : r.candidates) j["candidates"].push_back(layoutName(k));
+        j["undecided"] = r.undecided;
+    } else {
+        j["layout"] = layoutName(r.layout.spec.kind);
+        j["convention"] = conventionName(r.layout.spec.convention);
+        if (r.layout.spec.kind == LayoutKind::Cube)
+            j["arrangement"] = arrangementName(r.layout.spec.arrangement);
+        j["size"] = r.layout.spec.size();
+        j["detected_by"] = r.layout.reason;
+    }
     j["channels"] = nlohmann::ordered_json::array();
     size_t nan = 0, inf = 0;
     for (const auto& c : r.channels) {
@@ -81,7 +109,8 @@ std::string toJson(const FileReport& r) {
                                  {"mean", c.mean},
                                  {"nan", c.nan},
                                  {"inf", c.inf},
-                                 {"flux", c.flux}});
+                                 {"flux", r.candidates.empty() ? nlohmann::ordered_json(c.flux)
+                                                               : nlohmann::ordered_json()}});
         nan += c.nan, inf += c.inf;
     }
     j["nan"] = nan;
@@ -93,14 +122,40 @@ std::string toJson(const FileReport& r) {
 std::string toText(const FileReport& r) {
     std::ostringstream os;
     os << r.path << "\n";
-    os << "  layout    " << r.layout.spec.describe() << "  [" << r.layout.reason << "]\n";
+    if (r.candidates.empty()) {
+        os << "  layout    " << r.layout.spec.describe() << "  [" << r.layout.reason << "]\n";
+    } else {
+        std::string names;
+        for (LayoutKind k : r.candidates)
+            names += (names.empty() ? "" : " or ") + std::string(layoutName(k));
+        os << "  layout    not decided by its shape: " << names << " (give it with --from "
+           << layoutName(r.candidates[0]) << ", or another)\n";
+    }
     os << "  image     " << r.file.width << "x" << r.file.height << ", " << r.channels.size()
        << " channels, " << pixelTypeName(r.file.type) << " " << r.file.format << "\n";
+    auto meta = [&](const char* key) {
+        const auto it = r.metadata.find(key);
+        return it == r.metadata.end() ? std::string() : it->second;
+    };
+    if (r.file.mipLevels > 1) {
+        os << "  mip levels " << r.file.mipLevels;
+        if (const std::string rough = meta("envmap:roughnessPerLevel"); !rough.empty())
+            os << ", roughness per level " << rough;
+        os << "\n";
+    }
+    if (const std::string lut = meta("envmap:brdfLut"); !lut.empty())
+        os << "  holds     a BRDF table: " << lut << "\n";
+    if (const std::string q = meta("envmap:quantity"); !q.empty())
+        os << "  holds     " << q << "\n";
     size_t nan = 0, inf = 0;
     for (const auto& c : r.channels) {
         os << "  " << c.name << std::string(c.name.size() < 9 ? 9 - c.name.size() : 1, ' ')
-           << "min " << c.min << "  max " << c.max << "  mean " << c.mean << "  flux " << c.flux
-           << " (sr-weighted)\n";
+           << "min " << c.min << "  max " << c.max << "  mean " << c.mean;
+        if (r.candidates.empty())
+            os << "  flux " << c.flux << " (sr-weighted)";
+        else
+            os << " (over every texel)";
+        os << "\n";
         nan += c.nan, inf += c.inf;
     }
     os << "  non-finite " << nan << " NaN, " << inf << " Inf\n";

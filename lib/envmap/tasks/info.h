@@ -21,7 +21,12 @@ struct ChannelStats {
 struct FileReport {
     std::string path;
     FileInfo file;
-    Detection layout;
+    Detection layout;  // unset (kind meaningless) when `candidates` is not empty
+    // A file whose layout its shape does not decide (a square probe, a BRDF table): the
+    // layouts it could hold (candidateLayouts), the image described over all its texels
+    // and no flux (which needs a layout).
+    std::vector<LayoutKind> candidates;
+    std::string undecided;  // why, as detection says it
     std::vector<ChannelStats> channels;
     std::map<std::string, std::string> metadata;
 };

@@ -11,9 +11,10 @@ namespace fs = std::filesystem;
 namespace envmap {
 
 Image readEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes,
-                      Detection* det, FileInfo* info) {
+                      Detection* det, FileInfo* info, const std::function<void(double)>& progress) {
     ReadOptions ro;
     ro.maxBytes = maxBytes;
+    ro.progress = progress;
     Image img;
     LayoutHints h = hints;
     if (isFacePattern(path)) {
@@ -33,8 +34,9 @@ Image readEnvironment(const std::string& path, const LayoutHints& hints, size_t 
 
 Image readLinearEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes,
                             const std::string& colourspaceIn, const std::string& ocioConfig,
-                            Detection* det, FileInfo* info) {
-    Image img = readEnvironment(path, hints, maxBytes, det, info);
+                            Detection* det, FileInfo* info,
+                            const std::function<void(double)>& progress) {
+    Image img = readEnvironment(path, hints, maxBytes, det, info, progress);
     // The working space is the config's scene_linear role.
     if (!colourspaceIn.empty())
         convertColourSpace(img, colourspaceIn, "scene_linear", ocioConfig);
@@ -46,8 +48,10 @@ Image readLinearEnvironment(const std::string& path, const LayoutHints& hints, s
 PreparedSource prepareSource(const FileOptions& o) {
     PreparedSource s;
     // Colour: to scene-linear before any filtering.
+    std::function<void(double)> reading;
+    if (o.progress) reading = [&o](double f) { o.progress("reading", f); };
     s.image = readLinearEnvironment(o.input, o.from, o.maxBytes, o.colourspaceIn, o.ocioConfig,
-                                    &s.detection, &s.info);
+                                    &s.detection, &s.info, reading);
     s.nonFinite = handleNonFinite(s.image, o.nan);
     applyExposure(s.image, o.exposure);
     s.spec = s.detection.spec;
@@ -134,6 +138,7 @@ PixelType writeOutput(Image& out, const FileOptions& o, PixelType sourceType, bo
         layout ? outputFiles(o.output, *layout) : std::vector<std::string>{o.output};
     WriteOptions wo = o.write;
     wo.sourceType = sourceType;
+    if (o.progress) wo.progress = [&o](double f) { o.progress("writing", f); };
     const PixelType type = encodeOutputColour(out, files[0], wo, o.colourspaceOut, o.ocioConfig,
                                               integerInput, toneMap);
     if (files.size() == 6)

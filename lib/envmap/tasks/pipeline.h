@@ -12,11 +12,17 @@
 #include <envmap/io/gpu_texture.h>
 #include <envmap/io/image_io.h>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace envmap {
+
+// The progress of a file task, for a caller's bar: the step that runs ("reading",
+// "resampling", "prefiltering", "writing", ...) and the fraction of it done. Called from
+// worker threads, perhaps several at once.
+using StepProgress = std::function<void(const char* step, double fraction)>;
 
 // What every file-to-file task takes: its input and how to prepare it, its output and how
 // to encode it.
@@ -35,19 +41,22 @@ struct FileOptions {
     std::optional<ToneMap> toneMap;
     WriteOptions write;
     TexelFormat texelFormat = TexelFormat::Auto;  // for .ktx2 / .dds outputs
-    size_t maxBytes = 0;  // memory budget for one decoded image (0: defaultMemoryBudget())
+    size_t maxBytes = 0;    // memory budget for one decoded image (0: defaultMemoryBudget())
+    StepProgress progress;  // null: none
 };
 
 // Reads an environment-map file (or face/half pattern) and detects its layout. Pixels as
 // stored (integer files 0..1, not decoded).
 Image readEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes,
-                      Detection* detection, FileInfo* info);
+                      Detection* detection, FileInfo* info,
+                      const std::function<void(double)>& progress = nullptr);
 
 // readEnvironment, then to scene-linear: through OpenColorIO from `colourspaceIn` when
 // given, else 8/16-bit inputs are sRGB-decoded and float inputs taken as linear.
 Image readLinearEnvironment(const std::string& path, const LayoutHints& hints, size_t maxBytes,
                             const std::string& colourspaceIn, const std::string& ocioConfig,
-                            Detection* detection, FileInfo* info);
+                            Detection* detection, FileInfo* info,
+                            const std::function<void(double)>& progress = nullptr);
 
 struct PreparedSource {
     Image image;          // scene-linear, exposed, non-finite texels handled

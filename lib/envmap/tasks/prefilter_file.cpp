@@ -48,6 +48,8 @@ PrefilterReport prefilterFile(const PrefilterFileOptions& given) {
     rep.secondsRead = detail::secondsSince(t0);
 
     auto t1 = std::chrono::steady_clock::now();
+    if (o.progress && !o.prefilter.progress)
+        o.prefilter.progress = [&o](double f) { o.progress("prefiltering", f); };
     std::vector<Image> chain = prefilterGGX(std::move(src.image), *from, level0, o.prefilter);
     rep.secondsPrefilter = detail::secondsSince(t1);
 
@@ -99,9 +101,18 @@ PrefilterReport prefilterFile(const PrefilterFileOptions& given) {
         chain[0].metadata["envmap:roughnessPerLevel"] = roughnessList;
         rep.texelFormat = writeTextureOutput(chain, o, level0.kind);
     }
+    // Progress: the chain's texels written, the files one after the other.
+    double texels = 0, texelsBefore = 0;
+    for (const LayoutSpec& l : rep.levels) texels += double(l.width) * l.height;
     for (int k = 0; k < n && !texture; ++k) {
         FileOptions fo = o;
         fo.output = expandPattern(o.output, "level", std::to_string(k));
+        const double share = double(rep.levels[k].width) * rep.levels[k].height / texels;
+        if (o.progress)
+            fo.progress = [&o, share, before = texelsBefore / texels](const char* step, double f) {
+                o.progress(step, before + share * f);
+            };
+        texelsBefore += share * texels;
         writeOutput(chain[k], fo, src.info.type, src.integerFile(), o.toneMap, level0.kind);
     }
     group.commit();
@@ -110,15 +121,20 @@ PrefilterReport prefilterFile(const PrefilterFileOptions& given) {
     return rep;
 }
 
-void writeBrdfLut(const std::string& path, int size, int samples, const WriteOptions& write) {
+BrdfLutReport writeBrdfLut(const std::string& path, int size, int samples,
+                           const WriteOptions& write) {
+    checkOutput(path, write);
     Image lut = brdfLut(size, samples);
-    lut.metadata["envmap:brdfLut"] =
+    BrdfLutReport r;
+    r.holds =
         "split-sum scale A (R) and bias B (G); x = n.v, y = roughness, row 0 first; GGX "
         "alpha = r^2, Smith k = alpha / 2, Schlick Fresnel (Karis 2013)";
+    lut.metadata["envmap:brdfLut"] = r.holds;
     lut.metadata["Software"] = "envmap brdf-lut";
     WriteOptions wo = write;
-    if (wo.type == PixelType::Auto) wo.type = PixelType::Float;
+    wo.sourceType = PixelType::Float;  // Auto: float where the format holds it
     writeImage(path, lut, wo);
+    return r;
 }
 
 }  // namespace envmap

@@ -37,7 +37,12 @@ struct PrefilterReport {
 // Throws Error; on failure nothing is written.
 PrefilterReport prefilterFile(const PrefilterFileOptions& options);
 
+struct BrdfLutReport {
+    std::string holds;  // what the table holds, as its "envmap:brdfLut" attribute says
+};
+
 // brdfLut(size, samples) written as a float image (R = A, G = B). Throws Error.
-void writeBrdfLut(const std::string& path, int size, int samples, const WriteOptions& write);
+BrdfLutReport writeBrdfLut(const std::string& path, int size, int samples,
+                           const WriteOptions& write);
 
 }  // namespace envmap
