@@ -45,7 +45,7 @@ printf 'ratio envmap to-cube / oiiotool copy: %.2f\n' "$(echo "$cube / $floor" |
 # Image-based lighting (target: at most 1.5 s): the GGX chain of a 256-px cube
 # (9 levels) into one KTX2 file, plus 9 SH coefficients; then each alone.
 measure "envmap prefilter 4096x2048 -> 256 cube chain KTX2 + --sh" "$envmap" prefilter "$work/ll4096.exr" "$work/out.ktx2" --size 256 --sh "$work/out_sh.json"
-measure "envmap irradiance 4096x2048 (9 SH, full resolution)" "$envmap" irradiance "$work/ll4096.exr" --json "$work/out_sh.json"
+measure "envmap irradiance 4096x2048 (9 SH, full resolution)" "$envmap" irradiance "$work/ll4096.exr" --sh "$work/out_sh.json"
 measure "envmap to-cube 4096x2048 -> 256 KTX2 with mips" "$envmap" to-cube "$work/ll4096.exr" "$work/out.ktx2" --size 256
 
 # The exact area filter when minifying (16x), against the mip-map filter.

@@ -86,9 +86,19 @@ int main(int argc, char** argv) {
                       << didYouMean(name, options) << "; envmap " << sub
                       << " --help lists its options\n";
         } else {
-            std::cerr << "envmap: " << sub << ": unexpected argument '"
-                      << printableLine(extras.empty() ? e.what() : extras.front()) << "'; envmap "
-                      << sub << " --help shows what it takes\n";
+            // An argument after a flag was often meant as the flag's value.
+            const std::string extra = extras.empty() ? e.what() : extras.front();
+            std::string hint;
+            for (int k = 2; k < argc; ++k)
+                if (argv[k] == extra && argv[k - 1][0] == '-') {
+                    const CLI::Option* o = c->get_option_no_throw(argv[k - 1]);
+                    if (o && o->get_expected_max() == 0)
+                        hint = std::string(" (") + argv[k - 1] + " takes no value)";
+                    break;
+                }
+            std::cerr << "envmap: " << sub << ": unexpected argument '" << printableLine(extra)
+                      << "'" << printableLine(hint) << "; envmap " << sub
+                      << " --help shows what it takes\n";
         }
         return 2;
     } catch (const CLI::ParseError& e) {

@@ -146,7 +146,7 @@ TEST(OutputsSafe, NoCommandWritesOverItsInput) {
          w / "hard.exr"},
         {"to-latlong " + a + " " + w / "link.exr" + " --width 16 --force", w / "link.exr"},
         {"prefilter " + a + " " + w / "hard.exr" + " --levels 1 --size 8 --force", w / "hard.exr"},
-        {"irradiance " + a + " --json " + a + " --force", a},
+        {"irradiance " + a + " --sh " + a + " --force", a},
         {"render " + a + " " + a + " --size 16 --force", a},
     };
     for (const Case& c : cases) {

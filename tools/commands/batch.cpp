@@ -147,7 +147,9 @@ void addBatch(CLI::App& app, Commands& commands) {
     c->add_option("-j,--jobs", a->jobs, "jobs at once (threads per job: cores / jobs)");
     c->add_option("--max-memory", a->maxMemory,
                   "memory budget of all running jobs, e.g. 8G (default: half the RAM)");
-    c->add_flag("--force", a->force, "redo jobs whose outputs are up to date");
+    c->add_flag("--force", a->force,
+                "redo jobs whose outputs are up to date; replace outputs and a --report that "
+                "envmap did not make");
     c->add_flag("--dry-run", a->dryRun, "list what would run and what is up to date");
     c->add_flag("--fail-fast", a->failFast, "start no new job after a failure");
     c->add_option("--report", a->report, "write per-job status, timing and errors as JSON");
@@ -155,6 +157,11 @@ void addBatch(CLI::App& app, Commands& commands) {
                   "K/N: run only the jobs of shard K of N (by a hash of the output path); /N "
                   "takes K from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX");
     c->add_flag("-q,--quiet", a->quiet, "print nothing but errors");
+    addExamples(c, {{"envmap batch jobs.json -j 2 --report report.json",
+                     "run the manifest's jobs two at a time; status, times and errors as JSON"},
+                    {"envmap batch jobs.json --dry-run", "what would run, and what is up to date"},
+                    {"envmap batch jobs.json --shard /8",
+                     "this array task's eighth of the jobs (SLURM_ARRAY_TASK_ID)"}});
     commands.push_back({c, [a] { return run(*a); }});
 }
 

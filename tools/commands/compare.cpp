@@ -16,13 +16,16 @@ struct Args {
     std::string a, b, fromA, fromB, via, convention, arrangement, diff, metric = "rel-rmse";
     int grid = 0, size = 0, diffWidth = 1024, threads = 0;
     double peak = 0, failAbove = -1;
-    bool json = false, force = false;
+    bool json = false, force = false, quiet = false;
 };
 
 // Exit 3 when --fail-above is exceeded: distinct from errors (1) and usage (2).
 int print(const Comparison& c, const Args& a) {
-    std::cout << (a.json ? toJson(c) + "\n" : toText(c));
-    if (!a.diff.empty() && !a.json) std::printf("%s\n", a.diff.c_str());
+    if (a.json)
+        std::cout << toJson(c) << "\n";
+    else if (!a.quiet)
+        std::cout << toText(c);
+    if (!a.diff.empty() && !a.json && !a.quiet) std::printf("%s\n", a.diff.c_str());
     const CompareMetric m =
         parseOption<CompareMetric>("--metric", a.metric, parseCompareMetric, compareMetricNames());
     if (a.failAbove >= 0 && !(c.worst(m) <= a.failAbove)) {
@@ -51,6 +54,7 @@ void addCommonOptions(CLI::App* c, Args& a) {
     c->add_option("--threads", a.threads, "worker threads (default: all cores)")
         ->check(CLI::Range(0, kMaxThreads));
     c->add_flag("--json", a.json, "JSON on stdout");
+    c->add_flag("-q,--quiet", a.quiet, "print nothing but errors (the exit status still tells)");
     c->add_flag("--force", a.force, "replace an existing --diff output");
 }
 
@@ -109,6 +113,12 @@ void addCompare(CLI::App& app, Commands& commands) {
     c->add_option("--from-a", cmp->fromA, "layout of A, overriding detection");
     c->add_option("--from-b", cmp->fromB, "layout of B, overriding detection");
     addCommonOptions(c, *cmp);
+    addExamples(c,
+                {{"envmap compare sky.exr sky_cube.exr",
+                  "errors and fluxes of the cube against the lat-long, per channel"},
+                 {"envmap compare a.exr b.exr --diff diff.exr --fail-above 1e-3 --metric "
+                  "rel-rmse-without-peaks",
+                  "exit 3 when the maps differ apart from a sun; the difference as a lat-long"}});
     commands.push_back({c, [cmp] { return runCompare(*cmp); }});
 
     auto rt = std::make_shared<Args>();
@@ -123,6 +133,10 @@ void addCompare(CLI::App& app, Commands& commands) {
     r->add_option("--arrangement", rt->arrangement, "cube arrangement of the --via layout");
     r->add_option("--from", rt->fromA, "layout of FILE, overriding detection");
     addCommonOptions(r, *rt);
+    addExamples(r, {{"envmap roundtrip sky.exr --via mirrorball",
+                     "what a mirror ball of the same angular resolution loses"},
+                    {"envmap roundtrip sky.exr --via cube --size 256 --json",
+                     "the same through a 256-px cube, as JSON"}});
     commands.push_back({r, [rt] { return runRoundTrip(*rt); }});
 }
 

@@ -66,6 +66,35 @@ int run(LayoutKind to, const Args& a) {
     return 0;
 }
 
+std::vector<Example> examplesOf(LayoutKind kind) {
+    switch (kind) {
+        case LayoutKind::Cube:
+            return {{"envmap to-cube sky.hdr sky_cube.exr",
+                     "an hcross keeping the source's angular resolution"},
+                    {"envmap to-cube sky.hdr 'faces/sky_{face}.exr' --size 1024",
+                     "six 1024-px face files, px nx py ny pz nz"},
+                    {"envmap to-cube sky.hdr sky.ktx2 --size 512",
+                     "an OpenGL cube texture with its mip chain"}};
+        case LayoutKind::LatLong:
+            return {{"envmap to-latlong probe.hdr sky.exr --from angular --width 2048",
+                     "a light probe unwrapped into a 2048x1024 lat-long"},
+                    {"envmap to-latlong cross.hdr sky.hdr --convention threejs",
+                     "a lat-long as three.js' EquirectangularReflectionMapping shows it"}};
+        case LayoutKind::Angular:
+            return {{"envmap to-angular sky.hdr probe.exr --size 1000",
+                     "Debevec's angular map, 1000 px across"}};
+        case LayoutKind::MirrorBall:
+            return {{"envmap to-mirrorball sky.hdr ball.exr --size 512",
+                     "an OpenGL sphere map (the viewer at +Z)"}};
+        case LayoutKind::Paraboloid:
+            return {{"envmap to-paraboloid sky.hdr 'dp_{half}.exr' --size 512",
+                     "front and back paraboloids as two files"}};
+        default:
+            return {{"envmap to-octahedral sky.hdr oct.exr --size 1024 --equal-area",
+                     "Clarberg's equal-area octahedral map (pbrt-v4's layout)"}};
+    }
+}
+
 void add(CLI::App& app, Commands& commands, const char* name, LayoutKind kind, const char* help) {
     auto a = std::make_shared<Args>();
     auto* c = app.add_subcommand(name, help);
@@ -94,6 +123,7 @@ void add(CLI::App& app, Commands& commands, const char* name, LayoutKind kind, c
         "--convention", a->convention,
         "output convention (tool preset): " + joinNames(conventionNames()) + " (default gl)");
     addPrintingFlags(c, a->print, "print the layouts, flux difference and timings");
+    addExamples(c, examplesOf(kind));
     commands.push_back({c, [kind, a] { return run(kind, *a); }});
 }
 

@@ -12,14 +12,17 @@ namespace {
 
 struct Args {
     std::string path, from, convention, arrangement, maxMemory;
-    bool json = false;
+    Printing print;
 };
 
 int run(const Args& a) {
     const size_t budget = a.maxMemory.empty() ? 0 : parseByteSize(a.maxMemory, "--max-memory");
     const FileReport r =
         describeFile(a.path, parseLayoutHints(a.from, a.convention, a.arrangement), budget);
-    std::cout << (a.json ? toJson(r) + "\n" : toText(r));
+    if (a.print.json)
+        std::cout << toJson(r) << "\n";
+    else if (!a.print.quiet)
+        std::cout << toText(r, a.print.verbose);
     return 0;
 }
 
@@ -36,7 +39,10 @@ void addInfo(CLI::App& app, Commands& commands) {
     c->add_option("--from-arrangement", a->arrangement, "cube arrangement");
     c->add_option("--max-memory", a->maxMemory,
                   "memory budget for the decoded image, e.g. 2G (default: half the RAM)");
-    c->add_flag("--json", a->json, "JSON on stdout");
+    addPrintingFlags(c, a->print, "also print the file's attributes (its metadata)");
+    addExamples(c, {{"envmap info sky.hdr", "layout, size, range, NaN/Inf count and flux"},
+                    {"envmap info 'faces/sky_{face}.exr' --json", "six face files as one cube"},
+                    {"envmap info probe.hdr --from angular", "a square probe, its layout named"}});
     commands.push_back({c, [a] { return run(*a); }});
 }
 

@@ -68,9 +68,10 @@ void add(CLI::App& app, Commands& commands, bool perspective) {
     addFileOptions(
         c, *a,
         {"environment map, any layout", "image: .png/.jpg (tone-mapped, sRGB) or .exr/.hdr/.tif",
-         perspective ? "8/16-bit outputs: none (default), clamp, reinhard, filmic"
-                     : "8/16-bit outputs: filmic (default), reinhard, clamp, none; "
-                       "float outputs stay linear unless given",
+         perspective ? "tone curve before encoding: none (default), clamp, reinhard, filmic; "
+                       "float outputs take it too"
+                     : "tone curve: filmic (default for 8/16-bit outputs), reinhard, clamp, "
+                       "none; float outputs stay linear unless given",
          "zero"});
     if (perspective) {
         c->add_option("--yaw", a->yaw,
@@ -97,6 +98,15 @@ void add(CLI::App& app, Commands& commands, bool perspective) {
     }
     c->add_option("--size", a->size, "image size: N or WxH (default 512)");
     addPrintingFlags(c, a->print, "print the input layout and timings");
+    if (perspective)
+        addExamples(c, {{"envmap to-perspective sky.hdr view.png --yaw 90 --pitch 10",
+                         "a 512x512 view toward -X, 10 deg up, 90 deg wide"},
+                        {"envmap to-perspective sky.exr view.exr --size 1920x1080 --fov 70",
+                         "a linear float HD view along -Z"}});
+    else
+        addExamples(c, {{"envmap render sky.hdr ball.png", "a mirror sphere lit by the map"},
+                        {"envmap render sky.hdr bunny.png --mesh bunny.obj --mirror-floor",
+                         "a mirror mesh over a mirror floor"}});
     commands.push_back({c, [a, perspective] { return run(*a, perspective); }});
 }
 

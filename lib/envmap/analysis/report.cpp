@@ -219,18 +219,24 @@ std::vector<LayoutSpec> reportLayouts(const ReportOptions& o) {
     if (o.texelBudget < 16)
         throw Error(ErrorKind::Usage, "a report's texel budget must be at least 16, got " +
                                           std::to_string(o.texelBudget));
-    const std::vector<LayoutKind> kinds = o.layouts.empty() ? allLayoutKinds() : o.layouts;
+    // Each layout once, in the order given (a name and its alias are one layout).
+    std::vector<LayoutKind> kinds;
+    for (LayoutKind k : o.layouts.empty() ? allLayoutKinds() : o.layouts)
+        if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
     const std::vector<CubeArrangement> arrangements =
         o.arrangements.empty()
             ? std::vector<CubeArrangement>{CubeArrangement::Grid3x2, CubeArrangement::HCross}
             : o.arrangements;
     std::vector<LayoutSpec> v;
+    std::vector<CubeArrangement> seen;
     for (LayoutKind k : kinds) {
         if (k != LayoutKind::Cube) {
             v.push_back(LayoutSpec::withSize(k, sizeForTexelBudget(k, o.texelBudget)));
             continue;
         }
         for (CubeArrangement a : arrangements) {
+            if (std::find(seen.begin(), seen.end(), a) != seen.end()) continue;
+            seen.push_back(a);
             // The openexr preset's own arrangement: the gl preset has no exr cube.
             const Convention c =
                 a == CubeArrangement::OpenEXR ? Convention::OpenEXR : Convention::GL;

@@ -119,7 +119,7 @@ std::string toJson(const FileReport& r) {
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-std::string toText(const FileReport& r) {
+std::string toText(const FileReport& r, bool withMetadata) {
     std::ostringstream os;
     os << r.path << "\n";
     if (r.candidates.empty()) {
@@ -159,6 +159,8 @@ std::string toText(const FileReport& r) {
         nan += c.nan, inf += c.inf;
     }
     os << "  non-finite " << nan << " NaN, " << inf << " Inf\n";
+    if (withMetadata)
+        for (const auto& [k, v] : r.metadata) os << "  " << k << " = " << printableLine(v) << "\n";
     return os.str();
 }
 

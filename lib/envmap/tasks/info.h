@@ -34,6 +34,6 @@ struct FileReport {
 FileReport describeFile(const std::string& path, const LayoutHints& hints = {},
                         size_t maxBytes = 0);
 std::string toJson(const FileReport& r);
-std::string toText(const FileReport& r);
+std::string toText(const FileReport& r, bool withMetadata = false);
 
 }  // namespace envmap
