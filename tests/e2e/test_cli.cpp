@@ -554,7 +554,7 @@ TEST(Cli, IrradianceOfAConstantSkyIsItsRadiance) {
     tagLayout(sky, LayoutSpec::withSize(LayoutKind::LatLong, 32));
     writeImage(w / "constant.exr", sky, {});
     CliRun r = run("irradiance " + w / "constant.exr" + " -o " + w / "irr.exr" +
-                   " --layout latlong --size 16 --json " + w / "sh.json");
+                   " --layout latlong --size 16 --sh " + w / "sh.json");
     ASSERT_EQ(r.code, 0) << r.err;
     const Image irr = readImage(w / "irr.exr");
     ASSERT_EQ(irr.width, 32);
