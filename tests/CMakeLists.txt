@@ -86,6 +86,14 @@ envmap_e2e_test(test_peers)
 # The check against OpenImageIO's texture system calls it directly.
 target_link_libraries(test_peers PRIVATE OpenImageIO::OpenImageIO)
 
+# Every envmap command of the README's ```sh blocks, as written, in order, in two parts.
+foreach(part examples analysis)
+  add_test(NAME Readme.${part}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/readme_commands.sh $<TARGET_FILE:envmap>
+            ${CMAKE_SOURCE_DIR}/README.md ${part} ${ENVMAP_SHARED_DIR})
+  set_tests_properties(Readme.${part} PROPERTIES TIMEOUT 240 LABELS e2e)
+endforeach()
+
 # A real single-node SLURM (munged, slurmctld, slurmd) started and stopped by the fixture:
 # job arrays, cancellation and requeue, SIGKILL mid-write, the merge step, two tasks on
 # one output (tests/slurm/cases.sh). Its state lives under /tmp (a Unix socket path must
