@@ -143,3 +143,43 @@ TEST(Compare, DifferenceImageIsBMinusAOnALatLong) {
     ASSERT_EQ(d.width, 64);
     for (float v : d.pixels) EXPECT_NEAR(v, 1.0f, 1e-5);
 }
+
+TEST(Compare, PeaksAreToldApartFromTheRestOfTheMap) {
+    // On the comparison's own grid (an equal-area octahedral square read 1:1, each texel
+    // itself) A = 1 but for P = n / 1000 peak texels of 1000 (a sun), and B = 1.01 A but for
+    // the peaks, 1100. Closed forms: without the peaks the relative RMSE is 0.01; the peaks'
+    // share of the squared error is P 100^2 / (P 100^2 + (n - P) 0.01^2); the tone-mapped
+    // RMSE is sqrt(((n - P) (t(1.01) - t(1))^2 + P (t(1100) - t(1000))^2) / n), t(x) =
+    // x / (1 + x).
+    const int N = 100;
+    const size_t n = size_t(N) * N, P = n / 1000;
+    auto L = makeLayout(LayoutSpec::withSize(LayoutKind::EqualAreaOctahedral, N));
+    Image a(N, N, 1, {"Y"}), b(N, N, 1, {"Y"});
+    for (size_t t = 0; t < n; ++t) {
+        const bool peak = t >= n / 2 && t < n / 2 + P;
+        a.pixels[t] = peak ? 1000.0f : 1.0f;
+        b.pixels[t] = peak ? 1100.0f : 1.01f;
+    }
+    CompareOptions o;
+    o.gridSize = N;
+    const Comparison c = compareMaps(a, *L, b, *L, o);
+    ASSERT_EQ(c.gridSize, N);
+    const ChannelComparison& ch = c.channels.at(0);
+    const double e1 = double(1.01f) - 1, sePeaks = P * 100.0 * 100.0, seRest = (n - P) * e1 * e1;
+    auto t = [](double x) { return x / (1 + x); };
+    const double tone = std::sqrt(
+        ((n - P) * std::pow(t(1.01f) - t(1), 2) + P * std::pow(t(1100) - t(1000), 2)) / n);
+    EXPECT_NEAR(ch.relRmseWithoutPeaks, e1, 1e-4 * e1);
+    EXPECT_NEAR(ch.peakShare, sePeaks / (sePeaks + seRest), 1e-6);
+    EXPECT_NEAR(ch.toneMappedRmse, tone, 1e-4 * tone);
+    EXPECT_TRUE(c.peaksDominate());
+    EXPECT_NEAR(c.worst(CompareMetric::RelativeRmseWithoutPeaks), e1, 1e-4 * e1);
+    EXPECT_GT(c.worstRelRmse(), 0.09);  // the peaks' 10% dominate the plain RMSE
+    EXPECT_NE(toText(c).find("note: the brightest 0.1%"), std::string::npos);
+    // Peaks off by 0.1 (10 x 0.01 of squared error, against about 1 elsewhere) do not
+    // dominate, and no note is printed.
+    for (size_t k = n / 2; k < n / 2 + P; ++k) b.pixels[k] = 1000.1f;
+    const Comparison even = compareMaps(a, *L, b, *L, o);
+    EXPECT_LT(even.channels[0].peakShare, 0.5);
+    EXPECT_EQ(toText(even).find("note:"), std::string::npos);
+}

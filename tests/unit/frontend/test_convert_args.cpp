@@ -64,6 +64,24 @@ TEST(ConvertArgs, NumbersRotationsAndByteSizes) {
               std::string::npos);
 }
 
+TEST(ConvertArgs, TexelCountsAreNumbersUnitsOrImageSizes) {
+    EXPECT_EQ(parseTexelCount("6000000", "--texels"), 6000000);
+    EXPECT_EQ(parseTexelCount("6M", "--texels"), 6000000);
+    EXPECT_EQ(parseTexelCount("1.5K", "--texels"), 1500);
+    EXPECT_EQ(parseTexelCount("4Mi", "--texels"), 4 << 20);
+    EXPECT_EQ(parseTexelCount("2048x2048", "--texels"), 2048 * 2048);
+    for (const char* bad : {"", "x", "4X", "1e6", " 5", "0x10", "2048x", "1.2.3M", "-5", "M"})
+        EXPECT_NE(usageError([&] { parseTexelCount(bad, "--texels"); }).find("--texels"),
+                  std::string::npos)
+            << bad;
+    EXPECT_NE(usageError([] { parseTexelCount("0", "--texels"); }).find("must be positive"),
+              std::string::npos);
+    EXPECT_NE(usageError([] {
+                  parseTexelCount("9999999x9999999", "--texels");
+              }).find("more texels than any map holds"),
+              std::string::npos);
+}
+
 TEST(ConvertArgs, OptionsTranslateOrNameWhatIsWrong) {
     ConvertArgs a;
     a.input = "in.exr", a.output = "out.exr", a.size = 64, a.filter = "exact";

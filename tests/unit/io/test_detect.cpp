@@ -68,6 +68,17 @@ TEST(Detect, SquareMapsAreAmbiguousAndSayWhy) {
     LayoutHints h;
     h.kind = LayoutKind::Angular;
     EXPECT_EQ(detectLayout(probe(100, true), "p", h).spec.kind, LayoutKind::Angular);
+    // What `info` lists for them; nothing for a shape that decides.
+    EXPECT_EQ(candidateLayouts(probe(100, true)),
+              (std::vector<LayoutKind>{LayoutKind::Angular, LayoutKind::MirrorBall}));
+    EXPECT_EQ(candidateLayouts(filled(50, 50)),
+              (std::vector<LayoutKind>{LayoutKind::Octahedral, LayoutKind::EqualAreaOctahedral}));
+    EXPECT_TRUE(candidateLayouts(filled(100, 50)).empty());
+    try {
+        detectLayout(probe(100, true), "p");
+    } catch (const Error& e) {
+        EXPECT_EQ(e.remedy(), Remedy::SourceLayout);
+    }
 }
 
 TEST(Detect, MetadataWinsOverShape) {

@@ -4,9 +4,11 @@
 #include <envmap/io/image_io.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 
 namespace fs = std::filesystem;
 using namespace envmap;
@@ -197,6 +199,52 @@ TEST(ImageIO, AWriteMakesItsMissingFoldersAndSaysSo) {
     }
     EXPECT_NO_THROW(checkOutput(dir / "new/deeper/x.exr", o));
     EXPECT_FALSE(std::filesystem::exists(dir / "new"));  // the check makes nothing
+}
+
+TEST(ImageIO, ReadsAndWritesReportTheirProgress) {
+    // Fractions in [0, 1] that reach 1: the banded EXR read (several threads), OpenImageIO's
+    // own callback (the read of one band, a whole-image write) and six faces written at once.
+    TempDir d;
+    const Image img = ramp(64, 1024, 3);
+    std::vector<double> seen;
+    std::mutex m;
+    auto record = [&](double f) {
+        std::lock_guard<std::mutex> hold(m);
+        seen.push_back(f);
+    };
+    auto check = [&](const char* what, size_t atLeast) {
+        ASSERT_GE(seen.size(), atLeast) << what;
+        for (double f : seen) EXPECT_TRUE(f >= 0 && f <= 1) << what << ": " << f;
+        EXPECT_DOUBLE_EQ(*std::max_element(seen.begin(), seen.end()), 1.0) << what;
+        seen.clear();
+    };
+    WriteOptions w;
+    w.progress = record;
+    for (const char* name : {"a.exr", "a.hdr", "a.tif"}) {
+        writeImage(d / name, img, w);
+        check(name, 2);
+        ReadOptions r;
+        r.progress = record;
+        const Image back = readImage(d / name, r);
+        EXPECT_LT(maxRelDiff(img, back, 3), 1e-2) << name;
+        check(name, 1);
+    }
+    const Image strip = ramp(6 * 32, 32, 3);
+    std::vector<std::string> faces;
+    for (int f = 0; f < 6; ++f) faces.push_back(d / ("f" + std::to_string(f) + ".exr"));
+    writeSideBySide(faces, strip, w);
+    check("six faces", 6);
+}
+
+TEST(ImageIO, ABatchReportIsAFileEnvmapMade) {
+    TempDir d;
+    std::ofstream(d / "report.json") << R"({"summary": {"jobs": 0}, "jobs": []})";
+    std::ofstream(d / "notes.json") << R"({"summary": "mine"})";
+    std::ofstream(d / "broken.json") << "{\"jobs\": [";
+    EXPECT_TRUE(madeByEnvmap(d / "report.json"));
+    EXPECT_FALSE(madeByEnvmap(d / "notes.json"));
+    EXPECT_FALSE(madeByEnvmap(d / "broken.json"));
+    EXPECT_FALSE(madeByEnvmap(d / "absent.json"));
 }
 
 TEST(ImageIO, ReadErrorsNameTheFile) {
