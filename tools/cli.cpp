@@ -42,8 +42,9 @@ namespace {
 std::atomic<Progress*> shownBar{nullptr};
 }  // namespace
 
-void attach(WriteOptions& write) {
+void attach(WriteOptions& write, bool quiet) {
     write.temporaries = &temporaries();
+    if (quiet) return;
     write.notice = [](const std::string& n) {
         if (Progress* bar = shownBar.load()) bar->breakLine();
         std::fprintf(stderr, "envmap: %s\n", printableLine(n).c_str());

@@ -40,8 +40,9 @@ void addPrefilter(CLI::App& app, Commands& commands);  // prefilter, brdf-lut
 TemporaryFiles& temporaries();
 void installSignalCleanup();
 
-// Every write of the CLI registers its temporaries and prints notices on stderr.
-void attach(WriteOptions& write);
+// Every write of the CLI registers its temporaries and prints notices on stderr (none when
+// quiet: -q prints nothing but errors).
+void attach(WriteOptions& write, bool quiet);
 
 // Exit statuses, the CLI's contract (docs/reliability.md): 1 an input could not be read
 // (skip that file), 2 the request itself is wrong (change the arguments), 4 an output could

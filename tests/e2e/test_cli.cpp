@@ -607,7 +607,7 @@ TEST(Cli, PrefilterWritesOneTaggedFilePerLevel) {
     }
     EXPECT_EQ(run("prefilter " + w / "constant.exr" + " " + w / "one.exr --size 16").code, 2);
     EXPECT_FALSE(fs::exists(w / "one.exr"));
-    r = run("brdf-lut " + w / "lut.exr --size 32 --samples 256");
+    r = run("brdf-lut " + w / "lut.exr --size 32");
     ASSERT_EQ(r.code, 0) << r.err;
     const Image lut = readImage(w / "lut.exr");
     EXPECT_EQ(lut.width, 32);

@@ -88,7 +88,7 @@ TEST(CliUsability, EveryOutputIsReplacedOnlyWithForce) {
     // (exit 4, "exists", the file untouched), and replaced with --force.
     WorkDir w;
     const std::string sky = sample("sky_latlong.exr");
-    ASSERT_EQ(run("brdf-lut " + w / "seed.exr --size 8 --samples 16 -q").code, 0);
+    ASSERT_EQ(run("brdf-lut " + w / "seed.exr --size 8 -q").code, 0);
     const std::vector<std::pair<std::string, std::string>> writers = {
         {"to-cube " + sky + " " + w / "a.exr --size 16", w / "a.exr"},
         {"to-cube " + sky + " " + w / "a.ktx2 --size 16", w / "a.ktx2"},
@@ -96,7 +96,7 @@ TEST(CliUsability, EveryOutputIsReplacedOnlyWithForce) {
         {"irradiance " + sky + " -o " + w / "i.exr --size 8", w / "i.exr"},
         {"irradiance " + sky + " --sh " + w / "sh.json", w / "sh.json"},
         {"generate " + w / "g.exr --size 16", w / "g.exr"},
-        {"brdf-lut " + w / "lut.exr --size 8 --samples 16", w / "lut.exr"},
+        {"brdf-lut " + w / "lut.exr --size 8", w / "lut.exr"},
         {"render " + sky + " " + w / "r.png --size 24", w / "r.png"},
         {"to-perspective " + sky + " " + w / "v.exr --size 24", w / "v.exr"},
         {"compare " + sky + " " + sample("sky_probe.exr") + " --diff " + w / "d.exr", w / "d.exr"},
@@ -190,7 +190,7 @@ TEST(CliUsability, CompareSaysWhatToLookAtWhenASunHoldsTheError) {
 TEST(CliUsability, InfoDescribesAFileWhoseShapeDoesNotDecideItsLayout) {
     WorkDir w;
     // A BRDF table and a probe in a format that keeps no metadata: square, undecided.
-    ASSERT_EQ(run("brdf-lut " + w / "lut.exr --size 16 --samples 64 -q").code, 0);
+    ASSERT_EQ(run("brdf-lut " + w / "lut.exr --size 16 -q").code, 0);
     CliRun r = run("info " + w / "lut.exr");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("not decided by its shape: octahedral or octahedral-equal-area"),
@@ -253,11 +253,11 @@ TEST(CliUsability, CommandsAreAlike) {
     }
     WorkDir w;
     const std::string sky = sample("sky_latlong.exr");
-    // The SH orders are 1 to 4 wherever they are taken.
-    expectLine(run("irradiance " + sky + " --order 5"), 2, "--order: Value 5 not in range 1 to 4",
-               "order 5");
+    // The SH orders are 1 to 5 wherever they are taken.
+    expectLine(run("irradiance " + sky + " --order 6"), 2, "--order: Value 6 not in range 1 to 5",
+               "order 6");
     expectLine(run("prefilter " + sky + " " + w / "p.ktx2 --sh-order 0"), 2,
-               "--sh-order: Value 0 not in range 1 to 4", "sh order 0");
+               "--sh-order: Value 0 not in range 1 to 5", "sh order 0");
     const CliRun one = run("irradiance " + sky + " --order 1 --json");
     ASSERT_EQ(one.code, 0) << one.err;
     EXPECT_EQ(nlohmann::json::parse(one.out)["irradiance"][0].size(), 1u);

@@ -241,11 +241,16 @@ TEST(OutputsSafe, MissingFoldersAreMadeWhenTheOutputIsWrittenAndSaid) {
     r = run("batch " + w / "m.json" + " --dry-run --report " + w / "dry/r.json");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_FALSE(fs::exists(w / "cubes"));
-    r = run("batch " + w / "m.json" + " -q --report " + w / "reports/r.json");
+    r = run("batch " + w / "m.json" + " --report " + w / "reports/r.json");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_TRUE(fs::exists(w / "cubes/sky_probe.exr"));
     EXPECT_TRUE(fs::exists(w / "reports/r.json"));
     EXPECT_TRUE(made(r, w / "cubes") && made(r, w / "reports")) << r.err;
+    // -q prints nothing but errors: the folder is made without a word.
+    r = run("to-cube " + probe + " " + w / "quiet/o.exr --size 8 -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(w / "quiet/o.exr"));
+    EXPECT_EQ(r.err, "");
     // A run that fails before it writes leaves no folder.
     r = run("to-cube " + w / "absent.exr " + w / "never/o.exr");
     EXPECT_EQ(r.code, 1);

@@ -58,7 +58,7 @@ int run(const Args& a) {
     // A report compares the cube in the arrangement asked for, else in 3x2 and hcross.
     if (!a.arrangement.empty()) o.reportArrangements = {preset.arrangement};
     o.write.overwrite = a.force;
-    attach(o.write);
+    attach(o.write, a.print.quiet);
     o.threads = a.threads;
     Progress progress(!a.print.quiet && !a.print.json);
     o.progress = progress.steps();

@@ -43,7 +43,7 @@ int runMerge(const Args& a) {
     auto inputs = std::make_shared<InputFiles>();
     inputs->add(a.files);
     wo.inputs = inputs;
-    attach(wo);
+    attach(wo, a.quiet);
     if (!a.report.empty()) checkOutput(a.report, wo);
     const MergedReport m = mergeReports(a.files);
     if (!a.report.empty()) {
@@ -91,7 +91,7 @@ int run(const Args& a) {
     reportWrite.overwrite = true;
     reportWrite.replaceOnlyOwnFiles = !a.force;
     reportWrite.inputs = o.inputs;
-    attach(reportWrite);
+    attach(reportWrite, a.quiet);
     if (!a.report.empty()) checkOutput(a.report, reportWrite);
     o.jobs = a.jobs;
     if (a.jobs < 1) throw Error(ErrorKind::Usage, "-j must be at least 1");
@@ -117,8 +117,9 @@ int run(const Args& a) {
     if (tty) std::fprintf(stderr, "\r\033[K");
     if (!a.report.empty()) writeTextFile(a.report, toJson(r) + "\n", reportWrite);
     for (const JobResult& j : r.jobs) {
-        for (const std::string& n : j.notices)
-            std::fprintf(stderr, "envmap: job %d: %s\n", j.manifestIndex, n.c_str());
+        if (!a.quiet)
+            for (const std::string& n : j.notices)
+                std::fprintf(stderr, "envmap: job %d: %s\n", j.manifestIndex, n.c_str());
         const std::string out = j.outputs.size() == 1 ? j.outputs[0] : j.outputs[0] + " ...";
         if (j.status == JobStatus::Failed)
             std::fprintf(stderr, "envmap: job %d: %s\n", j.manifestIndex, j.error.c_str());

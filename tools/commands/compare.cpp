@@ -24,7 +24,11 @@ int print(const Comparison& c, const Args& a) {
     if (a.json)
         std::cout << toJson(c) << "\n";
     else if (!a.quiet)
-        std::cout << toText(c);
+        std::cout << toText(c)
+                  << (c.peaksDominate()
+                          ? "      --fail-above takes --metric rel-rmse-without-peaks "
+                            "or tonemapped-rmse to test those instead.\n"
+                          : "");
     if (!a.diff.empty() && !a.json && !a.quiet) std::printf("%s\n", a.diff.c_str());
     const CompareMetric m =
         parseOption<CompareMetric>("--metric", a.metric, parseCompareMetric, compareMetricNames());
@@ -63,7 +67,7 @@ DifferenceOutput differenceOutput(const Args& a) {
     d.path = a.diff;
     d.width = a.diffWidth;
     d.write.overwrite = a.force;
-    attach(d.write);
+    attach(d.write, a.quiet);
     return d;
 }
 

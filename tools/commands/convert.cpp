@@ -19,7 +19,7 @@ struct Args : ConvertArgs {
 
 int run(LayoutKind to, const Args& a) {
     ConvertOptions o = toConvertOptions(to, a);
-    attach(o.write);
+    attach(o.write, a.print.quiet);
     Progress progress(!a.print.quiet && !a.print.json);
     o.progress = progress.steps();
 

@@ -34,7 +34,7 @@ int run(Args& a) {
         g.sky.sunDirection = sunDirectionFrom(a.sunElevation, a.sunAzimuth);
     g.write.overwrite = a.force;
     g.write.type = parseOption<PixelType>("--format", a.format, parsePixelType, pixelTypeNames());
-    attach(g.write);
+    attach(g.write, a.print.quiet);
     const auto flux = generateFile(g);
     const LayoutSpec made =
         LayoutSpec::withSize(g.layout.kind, g.size, g.layout.convention, g.layout.arrangement);

@@ -22,7 +22,11 @@ int run(const Args& a) {
     if (a.print.json)
         std::cout << toJson(r) << "\n";
     else if (!a.print.quiet)
-        std::cout << toText(r, a.print.verbose);
+        std::cout << toText(r, a.print.verbose)
+                  << (r.candidates.empty()
+                          ? ""
+                          : std::string("  (envmap info FILE --from ") +
+                                layoutName(r.candidates[0]) + " reads it as one)\n");
     return 0;
 }
 

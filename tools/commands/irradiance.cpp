@@ -14,14 +14,14 @@ namespace {
 
 struct Args : FileArgs {
     int order = 3, size = 32;
-    std::string sh, layout = "cube", convention, arrangement;
+    std::string sh, layout = "cube", convention, arrangement, map = "exact";
     Printing print;
 };
 
 int run(const Args& a) {
     IrradianceOptions o;
     toFileOptions(a, &o);
-    attach(o.write);
+    attach(o.write, a.print.quiet);
     Progress progress(!a.print.quiet && !a.print.json);
     o.progress = progress.steps();
     o.order = a.order;
@@ -33,6 +33,9 @@ int run(const Args& a) {
     o.mapLayout.convention = preset.convention;
     o.mapLayout.arrangement = preset.arrangement;
     o.mapSize = a.size;
+    if (a.map != "exact" && a.map != "sh")
+        throw Error(ErrorKind::Usage, "--map: unknown value '" + a.map + "' (one of: exact, sh)");
+    o.mapFromSH = a.map == "sh";
     const IrradianceReport r = irradianceFile(o);
     if (a.print.json) {
         std::cout << toJson(r, a.input) << "\n";
@@ -65,8 +68,9 @@ void addIrradiance(CLI::App& app, Commands& commands) {
     help.outputRequired = false;
     addFileOptions(c, *a, help);
     c->add_option("--order", a->order,
-                  "bands of spherical harmonics, 1-4: 1 (the mean), 2 (4 coefficients), 3 (9, "
-                  "the default), 4 (16)")
+                  "bands of spherical harmonics, 1-5: 1 (the mean), 2 (4 coefficients), 3 (9, "
+                  "the default), 4 (16; band 3 adds nothing to irradiance), 5 (25: band 4, as "
+                  "cmft)")
         ->check(CLI::Range(1, kMaxShOrder));
     c->add_option("--sh", a->sh,
                   "write the coefficients, their basis, normalisation and frame to this JSON "
@@ -74,6 +78,9 @@ void addIrradiance(CLI::App& app, Commands& commands) {
     c->add_option("--layout", a->layout,
                   "layout of the --output map: " + joinNames(layoutNames()) + " (default cube)");
     c->add_option("--size", a->size, "size of the --output map (default 32)")->check(positive());
+    c->add_option("--map", a->map,
+                  "what the --output map holds: exact (default: the cosine convolution itself) "
+                  "or sh (the --order series, as a shader taking the coefficients computes it)");
     c->add_option("--convention", a->convention, "convention of the --output map");
     c->add_option("--arrangement", a->arrangement, "cube arrangement of the --output map");
     addPrintingFlags(c, a->print, "also print the source's layout and how it was detected");

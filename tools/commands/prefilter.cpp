@@ -22,7 +22,7 @@ struct Args : FileArgs {
 int run(const Args& a) {
     PrefilterFileOptions o;
     toFileOptions(a, &o);
-    attach(o.write);
+    attach(o.write, a.print.quiet);
     o.layout.kind = parseOption<LayoutKind>("--layout", a.layout, parseLayoutName, layoutNames());
     const PresetChoice preset = parsePreset(a.convention, a.arrangement);
     o.layout.convention = preset.convention;
@@ -96,7 +96,7 @@ void addPrefilter(CLI::App& app, Commands& commands) {
                   "also write level 0's spherical-harmonic coefficients and irradiance (JSON, "
                   "as envmap irradiance --json)");
     c->add_option("--sh-order", a->shOrder,
-                  "bands of spherical harmonics for --sh, 1-4 (default 3: 9 coefficients), as "
+                  "bands of spherical harmonics for --sh, 1-5 (default 3: 9 coefficients), as "
                   "irradiance --order")
         ->check(CLI::Range(1, kMaxShOrder));
     c->add_option("--roughness-map", a->roughnessMap,
@@ -112,34 +112,42 @@ void addPrefilter(CLI::App& app, Commands& commands) {
     commands.push_back({c, [a] { return run(*a); }});
 
     struct LutArgs {
-        std::string output;
-        int size = 128, samples = 1024;
+        std::string output, visibility = "separable";
+        int size = 128;
         bool force = false;
         Printing print;
     };
     auto l = std::make_shared<LutArgs>();
     auto* lc = app.add_subcommand(
         "brdf-lut",
-        "the split-sum BRDF table: scale (R) and bias (G) of F0, per n.v and roughness");
+        "the split-sum BRDF table: scale (R) and bias (G) of F0 and their sum (B), per n.v and "
+        "roughness");
     lc->add_option("OUTPUT", l->output, "output image (float EXR recommended)")->required();
     lc->add_option("--size", l->size, "side of the table (default 128)")->check(positive());
-    lc->add_option("--samples", l->samples, "importance samples per texel (default 1024)")
-        ->check(positive());
+    lc->add_option("--visibility", l->visibility,
+                   "Smith shadowing: separable (default; k = alpha / 2, Unreal's table) or "
+                   "height-correlated (Filament's and glTF-IBL-Sampler's)");
     lc->add_flag("--force", l->force, "replace an existing output");
     addPrintingFlags(lc, l->print, "also print what the table holds");
     addExamples(lc, {{"envmap brdf-lut brdf.exr",
-                      "128x128 float EXR: x = n.v, y = roughness, R = scale, G = bias of F0"}});
+                      "128x128 float EXR: x = n.v, y = roughness, R = scale, G = bias of F0"},
+                     {"envmap brdf-lut dfg.exr --size 64 --visibility height-correlated",
+                      "the table Filament and glTF viewers sample"}});
     commands.push_back({lc, [l] {
                             WriteOptions wo;
                             wo.overwrite = l->force;
-                            attach(wo);
-                            const BrdfLutReport r =
-                                writeBrdfLut(l->output, l->size, l->samples, wo);
+                            attach(wo, l->print.quiet);
+                            BrdfLutOptions bo;
+                            bo.size = l->size;
+                            bo.visibility = parseOption<SmithVisibility>(
+                                "--visibility", l->visibility, parseSmithVisibility,
+                                smithVisibilityNames());
+                            const BrdfLutReport r = writeBrdfLut(l->output, bo, wo);
                             if (l->print.json) {
                                 nlohmann::ordered_json j;
                                 j["output"] = l->output;
                                 j["size"] = l->size;
-                                j["samples"] = l->samples;
+                                j["visibility"] = smithVisibilityName(bo.visibility);
                                 j["holds"] = r.holds;
                                 std::cout << j.dump(2) << "\n";
                             } else if (!l->print.quiet) {

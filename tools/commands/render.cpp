@@ -18,7 +18,7 @@ struct Args : RenderArgs {
 
 int run(const Args& a, bool perspective) {
     RenderOptions o = perspective ? toPerspectiveOptions(a) : toRenderOptions(a);
-    attach(o.write);
+    attach(o.write, a.print.quiet);
     Progress progress(!a.print.quiet && !a.print.json, "rendering");
     o.settings.progress = [&progress](double f) { progress(f); };
     o.progress = progress.steps();

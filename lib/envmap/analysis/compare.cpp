@@ -242,8 +242,7 @@ std::string toText(const Comparison& c) {
                       "note: the brightest %.1f%% of the directions (a sun or a lamp) hold most "
                       "of the squared error, so the plain relative RMSE measures their few "
                       "texels; the rest of the map is off by %.3g (relative RMSE without the "
-                      "peaks) and the fluxes tell whether the peaks' energy is kept. "
-                      "--fail-above takes --metric rel-rmse-without-peaks or tonemapped-rmse.\n",
+                      "peaks) and the fluxes tell whether the peaks' energy is kept.\n",
                       100 * kPeakFraction, c.worst(CompareMetric::RelativeRmseWithoutPeaks));
         s << buf;
     }

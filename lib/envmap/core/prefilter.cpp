@@ -1,3 +1,4 @@
+#include <envmap/core/bright_texels.h>
 #include <envmap/core/error.h>
 #include <envmap/core/parallel.h>
 #include <envmap/core/prefilter.h>
@@ -11,18 +12,6 @@
 namespace envmap {
 
 namespace {
-
-// Texels brighter than this many times the map's mean radiance (and at most kMaxBright of
-// them, the largest in flux) are summed directly; the rest is importance-sampled.
-constexpr double kBrightFactor = 32;
-constexpr size_t kMaxBright = 2048;
-
-// A bright texel: direction, solid angle, radiance.
-struct BrightTexel {
-    Vec3 d;
-    double omega;
-    std::vector<float> L;
-};
 
 // Van der Corput radical inverse in base 2: the Hammersley point (i / M, radicalInverse(i)).
 double radicalInverse(uint32_t bits) {
@@ -64,65 +53,6 @@ double lobeWeight(double alpha) {
         w += std::cos(t) * ggxDistribution(std::cos(t / 2), alpha) / 4 * 2 * kPi * std::sin(t);
     }
     return w * (kPi / 2) / n;
-}
-
-// Takes the brightest texels out of `src` (zeroed in place) into `bright`. Two passes over
-// the rows (the mean radiance, then the texels above the threshold), in parallel, with
-// per-row results combined in row order so that the split does not depend on the thread
-// count.
-void splitBright(Image& src, const Layout& L, std::vector<BrightTexel>* bright, int threads) {
-    const int nc = src.channels;
-    const auto brightness = [&](int i, int j) {
-        double v = 0;
-        for (int c = 0; c < std::min(nc, 3); ++c) v = std::max(v, double(src.at(i, j)[c]));
-        return v;
-    };
-    std::vector<double> rowFlux(src.height, 0.0);
-    parallelFor(src.height, threads, [&](int j) {
-        std::vector<double> om(src.width);
-        L.rowSolidAngles(j, om.data());
-        double f = 0;
-        for (int i = 0; i < src.width; ++i) {
-            const double v = brightness(i, j);
-            if (om[i] > 0 && std::isfinite(v)) f += v * om[i];
-        }
-        rowFlux[j] = f;
-    });
-    double flux = 0;
-    for (double f : rowFlux) flux += f;
-    const double threshold = kBrightFactor * flux / (4 * kPi);
-    struct Candidate {
-        int i, j;
-        double flux;
-    };
-    std::vector<std::vector<Candidate>> rows(src.height);
-    if (threshold > 0)
-        parallelFor(src.height, threads, [&](int j) {
-            std::vector<double> om;
-            for (int i = 0; i < src.width; ++i) {
-                const double v = brightness(i, j);
-                if (!(v > threshold) || !std::isfinite(v)) continue;
-                if (om.empty()) {
-                    om.resize(src.width);
-                    L.rowSolidAngles(j, om.data());
-                }
-                if (om[i] > 0) rows[j].push_back({i, j, v * om[i]});
-            }
-        });
-    std::vector<Candidate> chosen;
-    for (const auto& r : rows) chosen.insert(chosen.end(), r.begin(), r.end());
-    std::sort(chosen.begin(), chosen.end(), [](const Candidate& a, const Candidate& b) {
-        return a.flux != b.flux ? a.flux > b.flux : (a.j != b.j ? a.j < b.j : a.i < b.i);
-    });
-    if (chosen.size() > kMaxBright) chosen.resize(kMaxBright);
-    for (const Candidate& c : chosen) {
-        BrightTexel b;
-        L.direction({c.i + 0.5, c.j + 0.5}, &b.d);
-        b.omega = L.texelSolidAngle(c.i, c.j);
-        b.L.assign(src.at(c.i, c.j), src.at(c.i, c.j) + nc);
-        for (int k = 0; k < nc; ++k) src.at(c.i, c.j)[k] = 0;
-        bright->push_back(std::move(b));
-    }
 }
 
 Image resampleTo(const Image& src, const Layout& from, const Layout& to,
@@ -364,8 +294,7 @@ std::vector<Image> prefilterGGX(Image src, const Layout& from, const LayoutSpec&
     // lobe's weight: filtered importance sampling of them would hit or miss them with a
     // few samples (fireflies). They are taken at the source's full resolution, so that
     // their flux and directions are exact, and out of `src`, which the rest is read from.
-    std::vector<BrightTexel> bright;
-    splitBright(src, from, &bright, o.threads);
+    const std::vector<BrightTexel> bright = splitBrightTexels(src, from, o.threads);
 
     // The rest is importance-sampled from a cube strip no finer than needed (workCubeSize):
     // the narrowest lobe is still many of its texels wide, and lookups in a small cube cost
@@ -492,37 +421,6 @@ std::vector<Image> prefilterGGX(Image src, const Layout& from, const LayoutSpec&
         out.push_back(std::move(img));
     }
     return out;
-}
-
-Image brdfLut(int size, int samples) {
-    if (size < 1 || samples < 1) throw Error(ErrorKind::Usage, "size and samples must be positive");
-    Image img(size, size, 3, {"R", "G", "B"});
-    const Vec3 n{0, 0, 1}, t{1, 0, 0}, b{0, 1, 0};
-    parallelFor(size, 0, [&](int j) {
-        const double r = (j + 0.5) / size, alpha = r * r, kk = alpha / 2;
-        for (int i = 0; i < size; ++i) {
-            const double nv = (i + 0.5) / size;
-            const Vec3 v{std::sqrt(1 - nv * nv), 0, nv};
-            double A = 0, B = 0;
-            for (int s = 0; s < samples; ++s) {
-                const Vec3 h = sampleGgx((s + 0.5) / samples,
-                                         radicalInverse(static_cast<uint32_t>(s)), alpha, n, t, b);
-                const double vh = dot(v, h);
-                const Vec3 l = (2 * vh) * h - v;
-                const double nl = l.z, nh = h.z;
-                if (nl <= 0 || vh <= 0) continue;
-                const double g = (nv / (nv * (1 - kk) + kk)) * (nl / (nl * (1 - kk) + kk));
-                const double gvis = g * vh / (nh * nv);
-                const double fc = std::pow(1 - vh, 5);
-                A += (1 - fc) * gvis;
-                B += fc * gvis;
-            }
-            float* p = img.at(i, j);
-            p[0] = static_cast<float>(A / samples);
-            p[1] = static_cast<float>(B / samples);
-        }
-    });
-    return img;
 }
 
 }  // namespace envmap

@@ -52,12 +52,4 @@ std::vector<LayoutSpec> prefilterLevels(const LayoutSpec& level0, int levels);
 std::vector<Image> prefilterGGX(Image src, const Layout& from, const LayoutSpec& level0,
                                 const PrefilterOptions& options = {});
 
-// The split-sum environment BRDF (Karis 2013): texel (i, j) of a size x size image holds,
-// for n.v = (i + 0.5) / size and roughness r = (j + 0.5) / size (row 0 first), the scale A
-// and bias B (channels R, G; B is 0) with which the specular integral is F0 A + B under
-// Schlick's Fresnel, GGX with alpha = r^2 and Smith's separable G with k = alpha / 2:
-// A = mean of (1 - Fc) G_vis, B = mean of Fc G_vis, Fc = (1 - v.h)^5,
-// G_vis = G (v.h) / ((n.h) (n.v)), over M Hammersley samples of h.
-Image brdfLut(int size, int samples = 1024);
-
 }  // namespace envmap

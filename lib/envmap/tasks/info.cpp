@@ -128,8 +128,8 @@ std::string toText(const FileReport& r, bool withMetadata) {
         std::string names;
         for (LayoutKind k : r.candidates)
             names += (names.empty() ? "" : " or ") + std::string(layoutName(k));
-        os << "  layout    not decided by its shape: " << names << " (give it with --from "
-           << layoutName(r.candidates[0]) << ", or another)\n";
+        os << "  layout    not decided by its shape: " << names
+           << " (name one to read it as a map)\n";
     }
     os << "  image     " << r.file.width << "x" << r.file.height << ", " << r.channels.size()
        << " channels, " << pixelTypeName(r.file.type) << " " << r.file.format << "\n";

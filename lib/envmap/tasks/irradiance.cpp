@@ -1,4 +1,5 @@
 #include <envmap/core/error.h>
+#include <envmap/core/irradiance_map.h>
 #include <envmap/core/parallel.h>
 #include <envmap/tasks/irradiance.h>
 
@@ -27,7 +28,7 @@ IrradianceReport irradianceFile(const IrradianceOptions& given) {
     checkOutputPaths(outputs, o.write);
     if (!o.output.empty()) checkImageBudget(mapSpec.width, mapSpec.height, 3, o.maxBytes, o.output);
 
-    const PreparedSource src = prepareSource(o);
+    PreparedSource src = prepareSource(o);
     IrradianceReport r;
     r.source = src.detection;
     r.sourceSpec = src.spec;
@@ -43,19 +44,30 @@ IrradianceReport irradianceFile(const IrradianceOptions& given) {
     if (!o.output.empty()) {
         auto map = makeLayout(mapSpec);
         const int nc = static_cast<int>(r.irradiance.coefficients.size());
-        Image img(mapSpec.width, mapSpec.height, nc, src.image.channelNames);
-        parallelFor(img.height, o.threads, [&](int j) {
-            for (int i = 0; i < img.width; ++i) {
-                Vec3 d;
-                if (!map->direction({i + 0.5, j + 0.5}, &d)) continue;
-                float* p = img.at(i, j);
-                evaluateSH(r.irradiance, d, p);
-                for (int c = 0; c < nc; ++c) p[c] = static_cast<float>(p[c] / kPi);
-            }
-        });
+        Image img;
+        if (o.mapFromSH) {
+            img = Image(mapSpec.width, mapSpec.height, nc, src.image.channelNames);
+            parallelFor(img.height, o.threads, [&](int j) {
+                for (int i = 0; i < img.width; ++i) {
+                    Vec3 d;
+                    if (!map->direction({i + 0.5, j + 0.5}, &d)) continue;
+                    float* p = img.at(i, j);
+                    evaluateSH(r.irradiance, d, p);
+                    for (int c = 0; c < nc; ++c) p[c] = static_cast<float>(p[c] / kPi);
+                }
+            });
+        } else {
+            IrradianceMapOptions mo;
+            mo.threads = o.threads;
+            if (o.progress) mo.progress = [&o](double f) { o.progress("convolving", f); };
+            img = irradianceMap(std::move(src.image), *layout, *map, mo);
+        }
         tagLayout(img, mapSpec);
         img.metadata["envmap:quantity"] = "irradiance/pi";
-        img.metadata["envmap:shOrder"] = std::to_string(o.order);
+        if (o.mapFromSH)
+            img.metadata["envmap:shOrder"] = std::to_string(o.order);
+        else
+            img.metadata["envmap:irradiance"] = "exact cosine convolution";
         img.metadata["Software"] = "envmap irradiance";
         if (texture) {
             std::vector<Image> levels{std::move(img)};
@@ -86,11 +98,13 @@ std::string toJson(const IrradianceReport& r, const std::string& input) {
         "real orthonormal spherical harmonics without the Condon-Shortley sign, index k = "
         "l(l+1)+m: 0.282095; 0.488603 (y, z, x); 1.092548 xy, 1.092548 yz, "
         "0.315392 (3z^2-1), 1.092548 xz, 0.546274 (x^2-y^2); l = 3 likewise (three.js "
-        "SphericalHarmonics3 order and signs for l <= 2)";
+        "SphericalHarmonics3 order and signs for l <= 2), l = 4 likewise (Sloan 2008, signs "
+        "dropped)";
     j["radiance_normalisation"] = "L_k = integral over the sphere of L(w) Y_k(w) dw";
     j["irradiance_normalisation"] =
-        "E_k = A_l L_k, A_0 = pi, A_1 = 2 pi / 3, A_2 = pi / 4, A_3 = 0 (Ramamoorthi and "
-        "Hanrahan 2001); E(n) = sum_k E_k Y_k(n); a Lambertian surface of albedo a reflects "
+        "E_k = A_l L_k, A_0 = pi, A_1 = 2 pi / 3, A_2 = pi / 4, A_3 = 0, A_4 = -pi / 24 "
+        "(Ramamoorthi and Hanrahan 2001); E(n) = sum_k E_k Y_k(n); a Lambertian surface of albedo "
+        "a reflects "
         "a E(n) / pi";
     j["order"] = r.radiance.order;
     j["channels"] = r.channels;

@@ -19,6 +19,9 @@ struct IrradianceOptions : FileOptions {
     std::string json;  // where to write the coefficients ("" = nowhere)
     LayoutSpec mapLayout = LayoutSpec::withSize(LayoutKind::Cube, 32);
     int mapSize = 32;
+    // The map: the exact cosine convolution (irradiance_map.h), or the SH series of `order`
+    // evaluated per texel (what a shader that takes the coefficients computes).
+    bool mapFromSH = false;
     int threads = 0;
 };
 

@@ -121,14 +121,18 @@ PrefilterReport prefilterFile(const PrefilterFileOptions& given) {
     return rep;
 }
 
-BrdfLutReport writeBrdfLut(const std::string& path, int size, int samples,
+BrdfLutReport writeBrdfLut(const std::string& path, const BrdfLutOptions& options,
                            const WriteOptions& write) {
     checkOutput(path, write);
-    Image lut = brdfLut(size, samples);
+    Image lut = brdfLut(options);
     BrdfLutReport r;
-    r.holds =
-        "split-sum scale A (R) and bias B (G); x = n.v, y = roughness, row 0 first; GGX "
-        "alpha = r^2, Smith k = alpha / 2, Schlick Fresnel (Karis 2013)";
+    r.holds = std::string(
+                  "split-sum scale A (R), bias B (G) and directional albedo A + B (B, for "
+                  "multiscatter compensation); x = n.v, y = roughness, row 0 first; GGX alpha = "
+                  "r^2, Schlick Fresnel (Karis 2013); ") +
+              (options.visibility == SmithVisibility::Separable
+                   ? "separable Smith, k = alpha / 2 (Karis 2013)"
+                   : "height-correlated Smith (Heitz 2014)");
     lut.metadata["envmap:brdfLut"] = r.holds;
     lut.metadata["Software"] = "envmap brdf-lut";
     WriteOptions wo = write;

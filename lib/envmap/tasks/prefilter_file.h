@@ -2,6 +2,7 @@
 // (prefilter.h), one file per level, and the split-sum BRDF table.
 #pragma once
 
+#include <envmap/core/brdf_lut.h>
 #include <envmap/core/prefilter.h>
 #include <envmap/tasks/irradiance.h>
 #include <envmap/tasks/pipeline.h>
@@ -41,8 +42,9 @@ struct BrdfLutReport {
     std::string holds;  // what the table holds, as its "envmap:brdfLut" attribute says
 };
 
-// brdfLut(size, samples) written as a float image (R = A, G = B). Throws Error.
-BrdfLutReport writeBrdfLut(const std::string& path, int size, int samples,
+// brdfLut(options) written as an image (float where the format holds it; R = A, G = B,
+// B = A + B) with what it holds in its "envmap:brdfLut" attribute. Throws Error.
+BrdfLutReport writeBrdfLut(const std::string& path, const BrdfLutOptions& options,
                            const WriteOptions& write);
 
 }  // namespace envmap

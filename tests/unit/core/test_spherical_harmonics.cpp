@@ -67,26 +67,26 @@ std::vector<LayoutSpec> someLayouts() {
 }  // namespace
 
 TEST(SphericalHarmonics, BasisIsTheRealOrthonormalOneWithoutCondonShortley) {
-    double y[16];
+    double y[25];
     for (Vec3 d : test::randomDirections(200, 7)) {
-        shBasis(d, 4, y);
-        for (int l = 0; l < 4; ++l)
+        shBasis(d, 5, y);
+        for (int l = 0; l < 5; ++l)
             for (int m = -l; m <= l; ++m)
                 EXPECT_NEAR(y[l * (l + 1) + m], referenceY(l, m, d), 1e-12) << l << " " << m;
     }
     // Orthonormal: the Gram matrix on a fine equal-area grid is the identity.
     auto grid = makeLayout(LayoutSpec::withSize(LayoutKind::EqualAreaOctahedral, 256));
-    double gram[16][16] = {};
+    double gram[25][25] = {};
     for (int j = 0; j < 256; ++j)
         for (int i = 0; i < 256; ++i) {
             Vec3 d;
             grid->direction({i + 0.5, j + 0.5}, &d);
-            shBasis(d, 4, y);
-            for (int a = 0; a < 16; ++a)
-                for (int b = 0; b < 16; ++b) gram[a][b] += y[a] * y[b] * 4 * kPi / (256.0 * 256);
+            shBasis(d, 5, y);
+            for (int a = 0; a < 25; ++a)
+                for (int b = 0; b < 25; ++b) gram[a][b] += y[a] * y[b] * 4 * kPi / (256.0 * 256);
         }
-    for (int a = 0; a < 16; ++a)
-        for (int b = 0; b < 16; ++b) EXPECT_NEAR(gram[a][b], a == b ? 1.0 : 0.0, 2e-4) << a << b;
+    for (int a = 0; a < 25; ++a)
+        for (int b = 0; b < 25; ++b) EXPECT_NEAR(gram[a][b], a == b ? 1.0 : 0.0, 2e-4) << a << b;
 }
 
 TEST(SphericalHarmonics, CosineLobeCoefficientsAreItsLegendreIntegrals) {
@@ -158,7 +158,7 @@ TEST(SphericalHarmonics, SunIrradianceHasTheKnownTruncationError) {
     const Image img = rasterize(env, *L, 2);
     const double w = disc.solidAngle() * 1000;
     double previousError = HUGE_VAL;
-    for (int order = 2; order <= 4; ++order) {
+    for (int order = 2; order <= 5; ++order) {
         const ShCoefficients e = irradianceSH(projectSH(img, *L, order));
         double worstSeries = 0, truncation = 0, seriesTruncation = 0;
         for (Vec3 n : test::randomDirections(300, 3)) {
@@ -173,7 +173,7 @@ TEST(SphericalHarmonics, SunIrradianceHasTheKnownTruncationError) {
             truncation = std::max(truncation, std::abs(got - w * std::max(0.0, t)) / w);
         }
         // The series' own worst error over every angle, independently: 1/4 at order 2
-        // (t = +-1), 3/32 at orders 3 and 4 (t = 0; A_3 = 0).
+        // (t = +-1), 3/32 at orders 3 and 4 (t = 0; A_3 = 0), 15/256 at order 5 (t = 0).
         for (int k = 0; k <= 20000; ++k) {
             const double t = -1 + k / 10000.0;
             double series = 0;
@@ -181,7 +181,12 @@ TEST(SphericalHarmonics, SunIrradianceHasTheKnownTruncationError) {
                 series += shCosineLobe(l) * (2 * l + 1) / (4 * kPi) * std::legendre(l, t);
             seriesTruncation = std::max(seriesTruncation, std::abs(series - std::max(0.0, t)));
         }
-        EXPECT_NEAR(seriesTruncation, order == 2 ? 0.25 : 3.0 / 32, 1e-6) << "order " << order;
+        EXPECT_NEAR(seriesTruncation,
+                    order == 2  ? 0.25
+                    : order < 5 ? 3.0 / 32
+                                : 15.0 / 256,
+                    1e-6)
+            << "order " << order;
         // Measured 2.1e-4 of L0 W: the disc's finite size (band l is attenuated by about
         // l (l + 1) r^2 / 4 for a disc of radius r) and its splatting into texels.
         EXPECT_LT(worstSeries, 3e-4) << "order " << order;
