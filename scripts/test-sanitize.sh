@@ -33,8 +33,6 @@ cd "$build"
 # ones: their reads and writes are those of every other round trip here, and their
 # resampling is the every-pair sweeps' above; on the 1k map they took 107 of the
 # sanitizers' 900 seconds.
-# Of the README's commands, the analysis part: 18 of its 22 seconds are the full report at
-# 6M texels, whose analysis the report's unit tests run here at small budgets.
 # So are the tests against other programs (labels peers, engine, slurm) and the install
 # test: what they check is the other program's agreement (Blender, ffmpeg, three.js, a
 # scheduler, CMake), and the envmap commands they run are the conversions, renders and
@@ -42,4 +40,4 @@ cd "$build"
 # which sanitized static libraries would need sanitized too.
 ENVMAP_REQUIRE_PEERS=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --output-on-failure -j "$(nproc)" -LE '^(peers|engine|slurm|install)$' \
-    -E 'EverySource/.*/src(0|2|9)_|/ExactScatterFloor\.|/ExactGatherFloor\.|/ResampleMinification\.|/ExactGatherConvergence\.|^ExactScatter\.Converges|/ResampleAreaFilter\.|/GridSymmetryOrbits\..*/2x$|/CliRealMap\..*/(angular|mirrorball|paraboloid)$|^Readme\.analysis$'
+    -E 'EverySource/.*/src(0|2|9)_|/ExactScatterFloor\.|/ExactGatherFloor\.|/ResampleMinification\.|/ExactGatherConvergence\.|^ExactScatter\.Converges|/ResampleAreaFilter\.|/GridSymmetryOrbits\..*/2x$|/CliRealMap\..*/(angular|mirrorball|paraboloid)$'

@@ -86,8 +86,8 @@ envmap_e2e_test(test_peers)
 # The check against OpenImageIO's texture system calls it directly.
 target_link_libraries(test_peers PRIVATE OpenImageIO::OpenImageIO)
 
-# Every envmap command of the README's ```sh blocks, as written, in order, in two parts.
-foreach(part examples analysis)
+# Every envmap command of the README's ```sh blocks, as written, in order, in three parts.
+foreach(part examples ibl analysis)
   add_test(NAME Readme.${part}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/readme_commands.sh $<TARGET_FILE:envmap>
             ${CMAKE_SOURCE_DIR}/README.md ${part} ${ENVMAP_SHARED_DIR})

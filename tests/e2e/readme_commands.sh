@@ -7,9 +7,10 @@
 #
 #   readme_commands.sh ENVMAP README PART [SHARED]
 #
-# PART is `examples` (the sections up to image-based lighting) or `analysis` (analysis and
-# comparison), so that each run stays well under a minute. Every ```sh block with an
-# envmap command must belong to one part: a new section fails here until it is assigned.
+# PART is `examples` (the commands and previews), `ibl` (the sample sky and image-based
+# lighting, which reads it) or `analysis` (analysis and comparison), so that each run stays
+# well under a minute beside other work. Every ```sh block with an envmap command must
+# belong to one part: a new section fails here until it is assigned.
 set -euo pipefail
 envmap="$(realpath "$1")"
 readme="$(realpath "$2")"
@@ -20,8 +21,8 @@ repo="$(dirname "$readme")"
 declare -A part_of=(
     ["Commands"]=examples
     ["Previews: \`render\` and \`to-perspective\`"]=examples
-    ["Sample maps and \`generate\`"]=examples
-    ["Image-based lighting: \`irradiance\`, \`prefilter\`, \`brdf-lut\`"]=examples
+    ["Sample maps and \`generate\`"]=ibl
+    ["Image-based lighting: \`irradiance\`, \`prefilter\`, \`brdf-lut\`"]=ibl
     ["Analysis and comparison"]=analysis
 )
 

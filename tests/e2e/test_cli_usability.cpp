@@ -76,6 +76,18 @@ TEST(CliUsability, EveryLongStepShowsItsBarOnATerminal) {
     if (r.seconds > 2) {
         EXPECT_TRUE(bars.count("analysing layouts")) << r.out;
     }
+    // The SH projection of a large map, and a comparison: their steps end after the first
+    // second whenever the command takes two.
+    r = onPty("irradiance " + w / "big.exr --order 5");
+    ASSERT_EQ(r.code, 0) << r.out;
+    if (r.seconds > 2) {
+        EXPECT_TRUE(finishedBars(r.out).count("projecting")) << r.out;
+    }
+    r = onPty("compare " + w / "big.exr " + w / "cube.exr");
+    ASSERT_EQ(r.code, 0) << r.out;
+    if (r.seconds > 2) {
+        EXPECT_TRUE(finishedBars(r.out).count("comparing")) << r.out;
+    }
     // Quiet, or not on a terminal: no bar at all.
     r = onPty("to-cube " + w / "big.exr" + " " + w / "cube2.exr --size 1536 -q");
     EXPECT_EQ(r.out.find('%'), std::string::npos) << r.out;

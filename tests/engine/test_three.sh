@@ -71,34 +71,13 @@ jobs+="]"
 echo "$jobs" > jobs.json
 node "$js/test_three.mjs" "$here" "$work" jobs.json
 
-# metric A B [mask...] -> "relative_rmse tonemapped_mad"
-metric() {
-    node "$js/compare_images.mjs" "$@" |
-        node -e 'const m = JSON.parse(require("fs").readFileSync(0, "utf8")); console.log(m.relative_rmse.toFixed(4), m.tonemapped_mad.toFixed(4))'
-}
-failures=0
+# The checks are queued and measured by one node process (compare_images.mjs --batch):
+# a process per comparison cost more than the renders under load.
+queued=()
 # check LABEL MAX_TONEMAPPED_MAD REF THREE [mask]: the render matches within the bound
-check() {
-    local label="$1" bound="$2"
-    shift 2
-    read -r rmse mad < <(metric "$@")
-    local ok=1
-    awk -v m="$mad" -v b="$bound" 'BEGIN { exit !(m <= b) }' || ok=0
-    printf '%-44s tone-mapped MAD %s (bound %s), relative RMSE %s %s\n' "$label" "$mad" "$bound" "$rmse" \
-        "$( ((ok)) && echo ok || echo FAIL)"
-    ((ok)) || failures=$((failures + 1))
-}
+check() { queued+=("check"$'\t'"$1"$'\t'"$2"$'\t'"${*:3}"); }
 # far LABEL MIN REF THREE [mask]: the wrong orientation must be off by at least MIN
-far() {
-    local label="$1" bound="$2"
-    shift 2
-    read -r rmse mad < <(metric "$@")
-    local ok=1
-    awk -v m="$mad" -v b="$bound" 'BEGIN { exit !(m >= b) }' || ok=0
-    printf '%-44s tone-mapped MAD %s (must be >= %s) %s\n' "$label" "$mad" "$bound" \
-        "$( ((ok)) && echo ok || echo FAIL)"
-    ((ok)) || failures=$((failures + 1))
-}
+far() { queued+=("far"$'\t'"$1"$'\t'"$2"$'\t'"${*:3}"); }
 disc=(--inside-circle 96,96,86)
 for s in "${sources[@]}"; do
     for v in 0 1; do
@@ -116,6 +95,33 @@ for s in "${sources[@]}"; do
     # the grid sky is nearly mirror-symmetric seen from here (0.031 measured, twice the
     # match's error); the photographed panorama is not (0.088)
     far "$s mirror sphere vs the mirrored sky" 0.025 "ref_${s}_sphere--flip.pfm" "three_${s}_sphere.pfm" "${disc[@]}"
+done
+for entry in "${queued[@]}"; do
+    IFS=$'\t' read -r _ _ _ args <<<"$entry"
+    echo "$args"
+done >checks.txt
+mapfile -t results < <(node "$js/compare_images.mjs" --batch checks.txt)
+((${#results[@]} == ${#queued[@]})) || { echo "compare_images.mjs gave ${#results[@]} of ${#queued[@]} results" >&2; exit 1; }
+failures=0
+for k in "${!queued[@]}"; do
+    IFS=$'\t' read -r kind label bound _ <<<"${queued[$k]}"
+    read -r rmse mad <<<"${results[$k]}"
+    ok=1
+    if [[ "$rmse" == error ]]; then
+        ok=0
+    elif [[ "$kind" == check ]]; then
+        awk -v m="$mad" -v b="$bound" 'BEGIN { exit !(m <= b) }' || ok=0
+    else
+        awk -v m="$mad" -v b="$bound" 'BEGIN { exit !(m >= b) }' || ok=0
+    fi
+    if [[ "$kind" == check ]]; then
+        printf '%-44s tone-mapped MAD %s (bound %s), relative RMSE %s %s\n' "$label" "$mad" "$bound" \
+            "$rmse" "$( ((ok)) && echo ok || echo FAIL)"
+    else
+        printf '%-44s tone-mapped MAD %s (must be >= %s) %s\n' "$label" "$mad" "$bound" \
+            "$( ((ok)) && echo ok || echo FAIL)"
+    fi
+    ((ok)) || failures=$((failures + 1))
 done
 if ((failures)); then
     echo "$failures check(s) failed; renders kept in $work"

@@ -89,6 +89,8 @@ int runCompare(const Args& a) {
     o.hintsB = parseLayoutHints(a.fromB, "", "");
     o.compare = compareOptions(a);
     o.difference = differenceOutput(a);
+    Progress progress(!a.quiet && !a.json);
+    o.progress = progress.steps();
     return print(compareFiles(o), a);
 }
 
@@ -103,6 +105,8 @@ int runRoundTrip(const Args& a) {
     o.arrangement = preset.arrangement;
     o.compare = compareOptions(a);
     o.difference = differenceOutput(a);
+    Progress progress(!a.quiet && !a.json);
+    o.progress = progress.steps();
     return print(roundTripFile(o), a);
 }
 

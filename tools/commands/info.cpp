@@ -17,8 +17,9 @@ struct Args {
 
 int run(const Args& a) {
     const size_t budget = a.maxMemory.empty() ? 0 : parseByteSize(a.maxMemory, "--max-memory");
-    const FileReport r =
-        describeFile(a.path, parseLayoutHints(a.from, a.convention, a.arrangement), budget);
+    Progress progress(!a.print.quiet && !a.print.json);
+    const FileReport r = describeFile(a.path, parseLayoutHints(a.from, a.convention, a.arrangement),
+                                      budget, progress.steps());
     if (a.print.json)
         std::cout << toJson(r) << "\n";
     else if (!a.print.quiet)

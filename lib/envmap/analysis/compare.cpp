@@ -82,7 +82,9 @@ Comparison compareMaps(const Image& a, const Layout& la, const Image& b, const L
     auto grid = makeLayout(LayoutSpec::withSize(LayoutKind::EqualAreaOctahedral, c.gridSize));
     ResampleOptions ro;
     ro.threads = o.threads;
+    if (o.progress) ro.progress = [&o](double f) { o.progress(0.5 * f); };
     const Image ga = resample(a, la, *grid, ro).image;
+    if (o.progress) ro.progress = [&o](double f) { o.progress(0.5 + 0.5 * f); };
     const Image gb = resample(b, lb, *grid, ro).image;
     const std::vector<double> fa = computeFlux(a, la, o.threads),
                               fb = computeFlux(b, lb, o.threads);
@@ -154,9 +156,14 @@ Comparison roundTrip(const Image& img, const Layout& layout, const LayoutSpec& v
     auto mid = makeLayout(via);
     ResampleOptions ro;
     ro.threads = o.threads;
+    // Progress: there, back, then the comparison's own two resamples, a quarter each.
+    if (o.progress) ro.progress = [&o](double f) { o.progress(0.25 * f); };
     const Image there = resample(img, layout, *mid, ro).image;
+    if (o.progress) ro.progress = [&o](double f) { o.progress(0.25 + 0.25 * f); };
     const Image back = resample(there, *mid, layout, ro).image;
-    Comparison c = compareMaps(img, layout, back, layout, o);
+    CompareOptions rest = o;
+    if (o.progress) rest.progress = [&o](double f) { o.progress(0.5 + 0.5 * f); };
+    Comparison c = compareMaps(img, layout, back, layout, rest);
     c.via = via;
     return c;
 }

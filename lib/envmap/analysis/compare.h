@@ -8,6 +8,7 @@
 #include <envmap/core/layout.h>
 #include <envmap/io/detect.h>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,9 @@ struct CompareOptions {
     int gridSize = 0;  // side N of the N x N equal-area grid; 0: fine enough for both maps
     double peak = 0;   // PSNR peak; 0: the largest value of map A on the grid (per channel)
     int threads = 0;
+    // Called with the fraction of the resampling onto the grid done (A's, then B's), from
+    // worker threads (one call at a time).
+    std::function<void(double)> progress;
 };
 
 struct ChannelComparison {

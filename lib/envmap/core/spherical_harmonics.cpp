@@ -3,6 +3,7 @@
 #include <envmap/core/spherical_harmonics.h>
 
 #include <cmath>
+#include <mutex>
 
 namespace envmap {
 
@@ -56,13 +57,16 @@ double shCosineLobe(int l) {
     return 2 * kPi * sign / ((l + 2.0) * (l - 1.0)) * fact / (std::pow(2.0, l) * half * half);
 }
 
-ShCoefficients projectSH(const Image& img, const Layout& layout, int order, int threads) {
+ShCoefficients projectSH(const Image& img, const Layout& layout, int order, int threads,
+                         const std::function<void(double)>& progress) {
     if (order < 1 || order > kMaxShOrder)
         throw Error(ErrorKind::Usage, "spherical-harmonic order must be 1 to " +
                                           std::to_string(kMaxShOrder) + " (got " +
                                           std::to_string(order) + ")");
     const int nc = img.channels, nk = order * order;
     std::vector<double> rows(static_cast<size_t>(img.height) * nc * nk, 0.0);
+    std::mutex progressLock;
+    int rowsDone = 0;
     parallelFor(img.height, threads, [&](int j) {
         std::vector<double> om(img.width);
         layout.rowSolidAngles(j, om.data());
@@ -103,6 +107,10 @@ ShCoefficients projectSH(const Image& img, const Layout& layout, int order, int 
                 const double lw = px[c] * om[i] / wsum;
                 for (int k = 0; k < nk; ++k) acc[c * nk + k] += lw * ytexel[k];
             }
+        }
+        if (progress) {
+            std::lock_guard<std::mutex> hold(progressLock);
+            progress(double(++rowsDone) / img.height);
         }
     });
     ShCoefficients sh;

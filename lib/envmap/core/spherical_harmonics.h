@@ -24,6 +24,7 @@
 #include <envmap/core/image.h>
 #include <envmap/core/layout.h>
 
+#include <functional>
 #include <vector>
 
 namespace envmap {
@@ -47,7 +48,10 @@ struct ShCoefficients {
 // among a grid of points by the area element, so a constant environment projects exactly
 // and smooth ones to the texel size squared. Non-finite texels count 0. The same
 // result for any thread count (rows summed in order).
-ShCoefficients projectSH(const Image& img, const Layout& layout, int order, int threads = 0);
+// `progress`, when given, is called with the fraction of rows done, from worker threads (one
+// call at a time).
+ShCoefficients projectSH(const Image& img, const Layout& layout, int order, int threads = 0,
+                         const std::function<void(double)>& progress = nullptr);
 
 // The convolution with the clamped cosine: E_lm = A_l L_lm.
 ShCoefficients irradianceSH(const ShCoefficients& radiance);

@@ -99,7 +99,9 @@ AnalyzeResult analyze(const AnalyzeOptions& given) {
         }
         Detection det;
         FileInfo info;
-        readEnvironment(o.subject, o.hints, 0, &det, &info);
+        std::function<void(double)> reading;
+        if (o.progress) reading = [&o](double f) { o.progress("reading", f); };
+        readEnvironment(o.subject, o.hints, 0, &det, &info, reading);
         spec = det.spec;
     }
     auto L = makeLayout(spec);

@@ -6,6 +6,7 @@
 #include <envmap/analysis/compare.h>
 #include <envmap/io/detect.h>
 #include <envmap/io/image_io.h>
+#include <envmap/tasks/pipeline.h>
 
 #include <string>
 
@@ -23,10 +24,12 @@ struct CompareFilesOptions {
     LayoutHints hintsA, hintsB;
     CompareOptions compare;
     DifferenceOutput difference;
+    StepProgress progress;  // "reading A", "reading B", "comparing"; null: none
 };
 Comparison compareFiles(const CompareFilesOptions& options);
 
 struct RoundTripOptions {
+    StepProgress progress;  // "reading", "comparing"; null: none
     std::string input;
     LayoutHints hints;
     LayoutKind via = LayoutKind::Cube;

@@ -12,18 +12,22 @@
 
 namespace envmap {
 
-FileReport describeFile(const std::string& path, const LayoutHints& hints, size_t maxBytes) {
+FileReport describeFile(const std::string& path, const LayoutHints& hints, size_t maxBytes,
+                        const StepProgress& progress) {
     FileReport r;
     r.path = path;
+    std::function<void(double)> reading;
+    if (progress) reading = [&](double f) { progress("reading", f); };
     Image img;
     try {
-        img = readEnvironment(path, hints, maxBytes, &r.layout, &r.file);
+        img = readEnvironment(path, hints, maxBytes, &r.layout, &r.file, reading);
     } catch (const Error& e) {
         // Several layouts fit: the image is still described, with the candidates, so that
         // the user can pick one for --from.
         if (e.remedy() != Remedy::SourceLayout) throw;
         ReadOptions ro;
         ro.maxBytes = maxBytes;
+        ro.progress = reading;
         img = readImage(path, ro, &r.file);
         r.candidates = candidateLayouts(img);
         if (r.candidates.empty()) throw;

@@ -3,6 +3,7 @@
 
 #include <envmap/io/detect.h>
 #include <envmap/io/image_io.h>
+#include <envmap/tasks/pipeline.h>
 
 #include <string>
 #include <vector>
@@ -31,8 +32,9 @@ struct FileReport {
     std::map<std::string, std::string> metadata;
 };
 
-FileReport describeFile(const std::string& path, const LayoutHints& hints = {},
-                        size_t maxBytes = 0);
+// `progress`, when given, follows the read ("reading").
+FileReport describeFile(const std::string& path, const LayoutHints& hints = {}, size_t maxBytes = 0,
+                        const StepProgress& progress = nullptr);
 std::string toJson(const FileReport& r);
 std::string toText(const FileReport& r, bool withMetadata = false);
 

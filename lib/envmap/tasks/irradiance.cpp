@@ -35,7 +35,9 @@ IrradianceReport irradianceFile(const IrradianceOptions& given) {
     r.nonFinite = src.nonFinite;
     r.channels = src.image.channelNames;
     auto layout = makeLayout(src.spec);
-    r.radiance = projectSH(src.image, *layout, o.order, o.threads);
+    std::function<void(double)> projecting;
+    if (o.progress) projecting = [&o](double f) { o.progress("projecting", f); };
+    r.radiance = projectSH(src.image, *layout, o.order, o.threads, projecting);
     r.irradiance = irradianceSH(r.radiance);
 
     // The map and the JSON are finished before either replaces what was there.

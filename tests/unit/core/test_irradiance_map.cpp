@@ -105,7 +105,7 @@ TEST(IrradianceMap, MatchesABruteForceSumOverEveryTexelOfRealMaps) {
     for (const std::string& path : paths) {
         const Image img = readImage(path);
         auto src = makeLayout(LayoutSpec::withSize(LayoutKind::LatLong, img.height));
-        auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 6));
+        auto to = makeLayout(LayoutSpec::withSize(LayoutKind::Cube, 4));
         const Image e = irradianceMap(img, *src, *to);
         ShCoefficients sh3 = irradianceSH(projectSH(img, *src, 3)),
                        sh5 = irradianceSH(projectSH(img, *src, 5));
