@@ -107,7 +107,8 @@ void addFileOptions(CLI::App* c, FileArgs& a, const FileOptionsHelp& h) {
     c->add_option(
         "--filter", a.filter,
         "area (default: the exact box over each texel, constants kept at rims), exact (the "
-        "same box, flux kept at rims), fast (mip-map, about 2x faster at 1:1), gaussian, "
+        "same box, flux kept at rims), fast (its mip-map approximation: measured 1.3x faster "
+        "for a 4096 lat-long to 1304-px faces, 2.3x for a lat-long to its own size), gaussian, "
         "bilinear, nearest");
     c->add_option("--threads", a.threads, "worker threads (default: all cores)")
         ->check(CLI::Range(0, kMaxThreads));
