@@ -55,8 +55,8 @@ CliRun onPty(const std::string& args) {
 
 TEST(CliUsability, EveryLongStepShowsItsBarOnATerminal) {
     // A bar shows once the command has run a second: a 4096x2048 float map is read,
-    // resampled and written in about that each on the 2-core machine, a 512-px chain at 512
-    // samples is prefiltered in several, and a report at 4M texels is analysed in tens.
+    // resampled and written in about that each on the 2-core machine, a 256-px chain is
+    // prefiltered in more, and a report at 1M texels is analysed in several.
     if (!havePty()) GTEST_SKIP() << "no pseudo-terminal here (script(1) failed)";
     WorkDir w;
     ASSERT_EQ(run("to-latlong " + sample("sky_latlong.exr") + " " + w / "big.exr" +
@@ -67,7 +67,7 @@ TEST(CliUsability, EveryLongStepShowsItsBarOnATerminal) {
     ASSERT_EQ(r.code, 0) << r.out;
     std::set<std::string> bars = finishedBars(r.out);
     EXPECT_TRUE(bars.count("resampling") && bars.count("writing")) << r.out;
-    r = onPty("prefilter " + w / "big.exr" + " " + w / "chain.ktx2 --size 512 --samples 512");
+    r = onPty("prefilter " + w / "big.exr" + " " + w / "chain.ktx2 --size 256");
     ASSERT_EQ(r.code, 0) << r.out;
     EXPECT_TRUE(finishedBars(r.out).count("prefiltering")) << r.out;
     r = onPty("analyze --report " + w / "report --texels 1M --layouts latlong,cube,angular");
@@ -89,9 +89,9 @@ TEST(CliUsability, EveryLongStepShowsItsBarOnATerminal) {
         EXPECT_TRUE(finishedBars(r.out).count("comparing")) << r.out;
     }
     // Quiet, or not on a terminal: no bar at all.
-    r = onPty("to-cube " + w / "big.exr" + " " + w / "cube2.exr --size 1536 -q");
+    r = onPty("to-cube " + w / "big.exr" + " " + w / "cube2.exr --size 1024 -q");
     EXPECT_EQ(r.out.find('%'), std::string::npos) << r.out;
-    r = run("to-cube " + w / "big.exr" + " " + w / "cube3.exr --size 1536");
+    r = run("to-cube " + w / "big.exr" + " " + w / "cube3.exr --size 1024");
     EXPECT_EQ(r.err.find('%'), std::string::npos) << r.err;
 }
 

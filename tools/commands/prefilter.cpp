@@ -90,7 +90,9 @@ void addPrefilter(CLI::App& app, Commands& commands) {
     c->add_option("--size", a->size, "level 0's size (cube face side; default 256)")
         ->check(positive());
     c->add_option("--levels", a->levels, "levels (default: down to 1 texel)")->check(positive());
-    c->add_option("--samples", a->samples, "importance samples per texel (default 128)")
+    c->add_option("--samples", a->samples,
+                  "importance samples per texel of level 2 (default 128); each level above takes "
+                  "4x the one below, at most 65536")
         ->check(positive());
     c->add_option("--sh", a->sh,
                   "also write level 0's spherical-harmonic coefficients and irradiance (JSON, "

@@ -337,10 +337,17 @@ std::vector<Image> prefilterGGX(Image src, const Layout& from, const LayoutSpec&
     // at least 32, at most M. Only the narrowest lobes take fewer than M (level 1 of a
     // 256-px chain: 32; measured 0.07% relative RMSE against the brute force, 0.03% at
     // 128).
+    // Each level from 2 on has a quarter of the texels of the one before, so it takes 4x
+    // the samples of the one before (M at level 2, at most 65536) for the same work: the
+    // wide lobes, where sampling noise was largest (1.6% relative RMSE at r = 1 on Poly
+    // Haven's venice_sunset_1k with 128 samples), reach the brute force's floor (0.013%;
+    // levels r >= 0.5 within 0.08%, bench/prefilter_accuracy.cpp) for 1.4x the chain's time.
     auto samplesOfLevel = [&](int k) {
         const double r = roughnessOfLevel(k, levels), alpha = r * r;
-        return std::min(
+        const int tents = std::min(
             M, std::max(32, static_cast<int>(std::ceil(2.5 * kPi * alpha * alpha / faceTexel))));
+        if (k < 2) return tents;
+        return std::max(tents, static_cast<int>(std::min(65536.0, M * std::pow(4.0, k - 2))));
     };
     // Progress: the share of the work done, a texel costing its samples and bright texels.
     double totalWork = 0;
