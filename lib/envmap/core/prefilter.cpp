@@ -336,7 +336,8 @@ std::vector<Image> prefilterGGX(Image src, const Layout& from, const LayoutSpec&
     // 2.5 per tent of its 4 pi alpha^2 steradians (the solid angle 1 / pdf at its peak),
     // at least 32, at most M. Only the narrowest lobes take fewer than M (level 1 of a
     // 256-px chain: 32; on a synthetic map 0.07% relative RMSE against the brute force,
-    // 0.03% at 128; on venice_sunset_1k 0.78% either way, the lookups' error, not noise).
+    // 0.03% at 128; on venice_sunset_1k 0.78% at 32 and 0.25% at 128, which would double
+    // the chain's prefiltering time: level 1 holds 3/4 of the chain's texels).
     // Each level from 2 on has a quarter of the texels of the one before, so it takes 4x
     // the samples of the one before (M at level 2, at most 65536) for the same work: the
     // wide lobes, where sampling noise was largest (1.6% relative RMSE at r = 1 on Poly
