@@ -35,7 +35,7 @@ double ggxDistribution(double nh, double alpha);
 double roughnessOfLevel(int level, int levels);  // linear: level / (levels - 1)
 
 struct PrefilterOptions {
-    int levels = 0;     // 0: down to 1 texel (log2(size) + 1 levels)
+    int levels = 0;  // 0: down to 1 texel (log2(size) + 1 levels)
     // Per texel of level 2; level k > 2 takes 4^(k-2) times as many (at most 65536), level
     // 1 as many or, for lobes that span few texels of the work cube, fewer (prefilter.cpp).
     int samples = 128;
