@@ -33,9 +33,9 @@ std::string htmlEscape(const std::string& s) {
     return o;
 }
 
-// Solid angles of the interior texels, sorted, divided by their mean.
-std::vector<double> normalizedSolidAngles(const Layout& L, int threads) {
-    const Image q = quantityImage(L, Quantity::SolidAngle, threads);
+// Solid angles of the interior texels (a quantityImage of them), sorted, divided by their
+// mean.
+std::vector<double> normalizedSolidAngles(const Image& q) {
     std::vector<double> v;
     for (float x : q.pixels)
         if (x > 0) v.push_back(x);
@@ -284,12 +284,13 @@ Report makeReport(const ReportOptions& o) {
             const Image values = sh.sphere ? quantityOnSphere(L, sh.q, 640, o.threads)
                                            : quantityImage(L, sh.q, o.threads);
             const bool sa = sh.q == Quantity::SolidAngle;
+            // The layout's own solid-angle image is the CDF's too.
+            if (sa && !sh.sphere) cdf.emplace_back(label, normalizedSolidAngles(values));
             report.files.push_back(
                 picture(name, values, label + (sh.sphere ? " on the sphere" : "") + ": " + sh.title,
                         sa ? saLo : 1.0, sa ? saHi : anHi));
             entries[k].pictures.push_back(name);
         }
-        cdf.emplace_back(label, normalizedSolidAngles(L, o.threads));
         if (o.progress) o.progress(0.5 + 0.5 * (k + 1) / entries.size());
     }
     report.files.push_back({kCdfName, Image(), cdfSvg(cdf)});
