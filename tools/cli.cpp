@@ -76,6 +76,14 @@ int exitCode(ErrorKind kind) {
     return 1;
 }
 
+nlohmann::ordered_json sourceJson(const std::string& input, const Detection& source) {
+    nlohmann::ordered_json j;
+    j["input"] = input;
+    j["from"] = source.spec.describe();
+    j["detected_by"] = source.reason;
+    return j;
+}
+
 void addExamples(CLI::App* c, const std::vector<Example>& examples) {
     std::string text = "Examples:";
     for (const Example& e : examples) text += std::string("\n  ") + e.command + "\n      " + e.does;

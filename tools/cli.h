@@ -15,6 +15,7 @@
 #include <chrono>
 #include <functional>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,9 @@ struct Example {
     const char* does;
 };
 void addExamples(CLI::App* c, const std::vector<Example>& examples);
+
+// The JSON report's opening: the input, its layout and how it was detected.
+nlohmann::ordered_json sourceJson(const std::string& input, const Detection& source);
 
 // --verbose, --quiet, --json.
 struct Printing {

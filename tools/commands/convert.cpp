@@ -25,10 +25,7 @@ int run(LayoutKind to, const Args& a) {
 
     const ConvertReport r = convertFile(o);
     if (a.print.json) {
-        nlohmann::ordered_json j;
-        j["input"] = a.input;
-        j["from"] = r.source.spec.describe();
-        j["detected_by"] = r.source.reason;
+        nlohmann::ordered_json j = sourceJson(a.input, r.source);
         j["to"] = r.target.describe();
         j["outputs"] = r.outputs;
         j["output_type"] =

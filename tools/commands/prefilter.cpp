@@ -41,10 +41,7 @@ int run(const Args& a) {
     o.progress = progress.steps();
     const PrefilterReport r = prefilterFile(o);
     if (a.print.json) {
-        nlohmann::ordered_json j;
-        j["input"] = a.input;
-        j["from"] = r.source.spec.describe();
-        j["detected_by"] = r.source.reason;
+        nlohmann::ordered_json j = sourceJson(a.input, r.source);
         j["outputs"] = r.outputs;
         for (size_t k = 0; k < r.levels.size(); ++k)
             j["levels"].push_back({{"layout", r.levels[k].describe()},

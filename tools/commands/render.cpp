@@ -24,10 +24,7 @@ int run(const Args& a, bool perspective) {
     o.progress = progress.steps();
     const RenderReport r = renderFile(o);
     if (a.print.json) {
-        nlohmann::ordered_json j;
-        j["input"] = a.input;
-        j["from"] = r.source.spec.describe();
-        j["detected_by"] = r.source.reason;
+        nlohmann::ordered_json j = sourceJson(a.input, r.source);
         j["output"] = a.output;
         j["output_type"] = pixelTypeName(r.outputType);
         j["tonemap"] = toneMapName(r.toneMap);
