@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
+#include <initializer_list>
 
 using namespace envmap;
 
@@ -89,39 +91,40 @@ SplitSum sampled(double nv, double r, SmithVisibility vis, int samples) {
 
 const SmithVisibility kBoth[] = {SmithVisibility::Separable, SmithVisibility::HeightCorrelated};
 
-}  // namespace
-
-TEST(BrdfLut, MatchesAQuadratureOverTheHemisphereOfL) {
-    // Where the hemisphere grid resolves the lobe (r >= 0.3): to 0.001 everywhere, grazing
-    // views included.
+// The table's terms against `reference` at every roughness and n.v given, both
+// visibilities, each to 0.001; returns the worst difference.
+double worstAgainst(std::initializer_list<double> roughnesses, std::initializer_list<double> nvs,
+                    const std::function<SplitSum(double, double, SmithVisibility)>& reference) {
     double worst = 0;
     for (SmithVisibility vis : kBoth)
-        for (double r : {0.3, 0.55, 0.8, 1.0})
-            for (double nv : {0.02, 0.1, 0.45, 0.9, 1.0}) {
-                const SplitSum q = splitSumTerms(nv, r, vis), h = overTheHemisphere(nv, r, vis);
-                EXPECT_NEAR(q.scale, h.scale, 1e-3)
-                    << smithVisibilityName(vis) << " n.v " << nv << " r " << r;
-                EXPECT_NEAR(q.bias, h.bias, 1e-3)
-                    << smithVisibilityName(vis) << " n.v " << nv << " r " << r;
-                worst = std::max({worst, std::abs(q.scale - h.scale), std::abs(q.bias - h.bias)});
-            }
-    std::printf("[brdf-lut] against the hemisphere of l (r >= 0.3): worst %.2e\n", worst);
-}
-
-TEST(BrdfLut, MatchesMillionSampleImportanceSamplingAtGrazingViewsAndNarrowLobes) {
-    // 2^20 Hammersley samples of GGX's half vectors, where 1024 of them were off by up to
-    // 0.016 (grazing n.v): the table's terms to 0.001, the reference's own error included.
-    double worst = 0;
-    for (SmithVisibility vis : kBoth)
-        for (double r : {0.0039, 0.05, 0.2, 0.6, 1.0})
-            for (double nv : {0.0039, 0.03, 0.3, 0.99}) {
-                const SplitSum q = splitSumTerms(nv, r, vis), m = sampled(nv, r, vis, 1 << 20);
+        for (double r : roughnesses)
+            for (double nv : nvs) {
+                const SplitSum q = splitSumTerms(nv, r, vis), m = reference(nv, r, vis);
                 EXPECT_NEAR(q.scale, m.scale, 1e-3)
                     << smithVisibilityName(vis) << " n.v " << nv << " r " << r;
                 EXPECT_NEAR(q.bias, m.bias, 1e-3)
                     << smithVisibilityName(vis) << " n.v " << nv << " r " << r;
                 worst = std::max({worst, std::abs(q.scale - m.scale), std::abs(q.bias - m.bias)});
             }
+    return worst;
+}
+
+}  // namespace
+
+TEST(BrdfLut, MatchesAQuadratureOverTheHemisphereOfL) {
+    // Where the hemisphere grid resolves the lobe (r >= 0.3): to 0.001 everywhere, grazing
+    // views included.
+    const double worst =
+        worstAgainst({0.3, 0.55, 0.8, 1.0}, {0.02, 0.1, 0.45, 0.9, 1.0}, overTheHemisphere);
+    std::printf("[brdf-lut] against the hemisphere of l (r >= 0.3): worst %.2e\n", worst);
+}
+
+TEST(BrdfLut, MatchesMillionSampleImportanceSamplingAtGrazingViewsAndNarrowLobes) {
+    // 2^20 Hammersley samples of GGX's half vectors, where 1024 of them were off by up to
+    // 0.016 (grazing n.v): the table's terms to 0.001, the reference's own error included.
+    const double worst = worstAgainst(
+        {0.0039, 0.05, 0.2, 0.6, 1.0}, {0.0039, 0.03, 0.3, 0.99},
+        [](double nv, double r, SmithVisibility vis) { return sampled(nv, r, vis, 1 << 20); });
     std::printf("[brdf-lut] against 2^20 importance samples: worst %.2e\n", worst);
 }
 
